@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(crushprob VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Probability of grain crushing from force, strength and size statistics")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(CRUSHPROB_BUILD_TESTS "Build the test suites" ${PROJECT_IS_TOP_LEVEL})
+option(CRUSHPROB_BUILD_EXAMPLES "Build the example programs (CLI, DEM kernel, figures)" ${PROJECT_IS_TOP_LEVEL})
+option(CRUSHPROB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(CRUSHPROB_WERROR "Treat warnings as errors in the project's own targets" OFF)
+
+# Debian's Boost 1.74 ships Boost::headers (Boost.Math is header-only).
+find_package(Boost 1.74 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(crushprob INTERFACE)
+add_library(crushprob::crushprob ALIAS crushprob)
+target_include_directories(crushprob INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(crushprob INTERFACE Boost::headers Eigen3::Eigen)
+target_compile_features(crushprob INTERFACE cxx_std_17)
+
+# Warning flags for the project's own executables, never forced on consumers.
+add_library(crushprob_warnings INTERFACE)
+target_compile_options(crushprob_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${CRUSHPROB_WERROR}>:-Werror>)
+
+install(TARGETS crushprob EXPORT crushprobTargets)
+install(DIRECTORY include/crushprob DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(CRUSHPROB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/crushprob)
+install(EXPORT crushprobTargets NAMESPACE crushprob:: DESTINATION ${CRUSHPROB_CMAKE_DIR})
+configure_package_config_file(cmake/crushprobConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/crushprobConfig.cmake INSTALL_DESTINATION ${CRUSHPROB_CMAKE_DIR})
+# Header-only: any architecture may consume it.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/crushprobConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/crushprobConfig.cmake
+              ${PROJECT_BINARY_DIR}/crushprobConfigVersion.cmake
+        DESTINATION ${CRUSHPROB_CMAKE_DIR})
+
+if(CRUSHPROB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CRUSHPROB_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
