@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(cmake ninja-build g++ clang libboost-math-dev libboost-dev libeigen3-dev
           libgsl-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
-          libcli11-dev gnuplot-nox libomp-dev)
+          libcli11-dev gnuplot-nox libomp-dev lammps valgrind)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
