@@ -6,6 +6,7 @@
 
 #include <boost/math/special_functions/fpclassify.hpp>
 
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -28,11 +29,20 @@ public:
 
 namespace detail {
 
+/// The shortest decimal form that reads back as the same value, so that a
+/// message quotes what the user wrote (4.67, not 4.6699999999999999).
 template <class Real>
 std::string format_value(const Real& value) {
     std::ostringstream out;
-    out.precision(17);
-    out << value;
+    const int max_digits = std::numeric_limits<Real>::max_digits10 > 0 ? std::numeric_limits<Real>::max_digits10 : 40;
+    for (int digits = 6; digits <= max_digits; ++digits) {
+        out.str("");
+        out.precision(digits);
+        out << value;
+        std::istringstream back(out.str());
+        Real parsed{};
+        if ((back >> parsed) && parsed == value) break;
+    }
     return out.str();
 }
 

@@ -1,0 +1,159 @@
+#ifndef CRUSHPROB_CORE_SPECIAL_FUNCTIONS_HPP
+#define CRUSHPROB_CORE_SPECIAL_FUNCTIONS_HPP
+
+/// \file
+/// Special functions in log space: the upper incomplete gamma function, erfc
+/// and differences of erfc, accurate where the values underflow the real type.
+
+#include <crushprob/core/error.hpp>
+
+#include <boost/math/constants/constants.hpp>
+#include <boost/math/quadrature/gauss.hpp>
+#include <boost/math/special_functions/erf.hpp>
+#include <boost/math/special_functions/gamma.hpp>
+#include <boost/math/special_functions/expm1.hpp>
+#include <boost/math/special_functions/log1p.hpp>
+#include <boost/math/tools/precision.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace crushprob {
+
+/// ln(e^a + e^b) without overflow or underflow.
+template <class Real>
+Real log_sum_exp(const Real& a, const Real& b) {
+    using std::exp;
+    using std::log;
+    if (a == -std::numeric_limits<Real>::infinity()) return b;
+    if (b == -std::numeric_limits<Real>::infinity()) return a;
+    const Real hi = a > b ? a : b;
+    const Real lo = a > b ? b : a;
+    return hi + boost::math::log1p(exp(lo - hi));
+}
+
+/// ln(e^a − e^b) for a ≥ b; −∞ when a == b.
+template <class Real>
+Real log_diff_exp(const Real& a, const Real& b) {
+    using std::exp;
+    using std::log;
+    if (b == -std::numeric_limits<Real>::infinity()) return a;
+    const Real d = b - a;  // ≤ 0
+    // log(-expm1(d)) loses nothing when d is near 0; log1p(-exp(d)) when d is very negative.
+    if (d > -boost::math::constants::ln_two<Real>())
+        return a + log(-boost::math::expm1(d));
+    return a + boost::math::log1p(-exp(d));
+}
+
+namespace detail {
+
+/// Values at or above this are normal numbers whose logarithm loses nothing.
+template <class Real>
+Real safe_log_threshold() {
+    return boost::math::tools::min_value<Real>() / boost::math::tools::epsilon<Real>();
+}
+
+/// ln(Γ(s, z) e^z z^{-s}) by its continued fraction (modified Lentz).
+/// Converges quickly for z > s + 1, which holds wherever Γ(s, z) underflows.
+template <class Real>
+Real log_scaled_upper_gamma_continued_fraction(const Real& s, const Real& z) {
+    using std::abs;
+    using std::log;
+    const Real eps = boost::math::tools::epsilon<Real>();
+    const Real tiny = boost::math::tools::min_value<Real>() / eps;
+    Real b = z + 1 - s;
+    Real c = 1 / tiny;
+    Real d = 1 / b;
+    Real h = d;
+    for (int i = 1; i < 100000; ++i) {
+        const Real an = -Real(i) * (Real(i) - s);
+        b += 2;
+        d = an * d + b;
+        if (abs(d) < tiny) d = tiny;
+        c = b + an / c;
+        if (abs(c) < tiny) c = tiny;
+        d = 1 / d;
+        const Real delta = d * c;
+        h *= delta;
+        if (abs(delta - 1) <= eps) return log(h);
+    }
+    throw computation_error("crushprob: continued fraction of the incomplete gamma function "
+                            "did not converge for s = " +
+                            format_value(s) + ", z = " + format_value(z));
+}
+
+}  // namespace detail
+
+/// ln Γ(s, z), the logarithm of the upper incomplete gamma function, for s > 0, z ≥ 0.
+/// Exact where Γ(s, z) itself underflows (z ≫ s).
+template <class Real>
+Real log_upper_incomplete_gamma(const Real& s, const Real& z) {
+    using std::log;
+    detail::require_positive("log_upper_incomplete_gamma", "s", s);
+    if (!(z >= 0) || !(boost::math::isfinite)(z)) {
+        if (z == std::numeric_limits<Real>::infinity()) return -std::numeric_limits<Real>::infinity();
+        detail::throw_invalid("log_upper_incomplete_gamma", "z", "must be non-negative",
+                              detail::format_value(z));
+    }
+    if (z > s + 1) {
+        const Real q = boost::math::gamma_q(s, z);
+        if (q >= detail::safe_log_threshold<Real>()) return log(q) + boost::math::lgamma(s);
+        return -z + s * log(z) + detail::log_scaled_upper_gamma_continued_fraction(s, z);
+    }
+    return log(boost::math::gamma_q(s, z)) + boost::math::lgamma(s);
+}
+
+/// ln(Γ(s, z) / (e^{-z} z^{s-1})) for s > 0, z > 0: the upper incomplete gamma
+/// relative to its integrand at z. Computed as Q(s, z)/P'(s, z) (regularised
+/// forms whose ratio Boost.Math evaluates without the cancellation of ln Γ(s)
+/// against s ln z − z), or by the continued fraction where they underflow.
+template <class Real>
+Real log_upper_incomplete_gamma_ratio(const Real& s, const Real& z) {
+    using std::log;
+    detail::require_positive("log_upper_incomplete_gamma_ratio", "s", s);
+    detail::require_positive("log_upper_incomplete_gamma_ratio", "z", z);
+    const Real threshold = detail::safe_log_threshold<Real>();
+    const Real q = boost::math::gamma_q(s, z);
+    const Real density = boost::math::gamma_p_derivative(s, z);
+    if (q >= threshold && density >= threshold) return log(q) - log(density);
+    if (z > s + 1) return log(z) + detail::log_scaled_upper_gamma_continued_fraction(s, z);
+    return log(q) - ((s - 1) * log(z) - z - boost::math::lgamma(s));
+}
+
+/// ln erfc(z), exact where erfc(z) underflows.
+template <class Real>
+Real log_erfc(const Real& z) {
+    using std::log;
+    const Real value = boost::math::erfc(z);
+    if (value >= detail::safe_log_threshold<Real>()) return log(value);
+    // erfc(z) = Γ(1/2, z²)/√π for z > 0.
+    return log_upper_incomplete_gamma(Real(0.5), z * z) -
+           log(boost::math::constants::root_pi<Real>());
+}
+
+/// ln(erfc(a) − erfc(b)) for a ≤ b, without the cancellation of the plain
+/// difference when a and b are close or both deep in a tail.
+template <class Real>
+Real log_erfc_difference(const Real& a, const Real& b) {
+    using std::exp;
+    using std::log;
+    if (!(a <= b))
+        detail::throw_invalid("log_erfc_difference", "b", "must not be below a = " +
+                              detail::format_value(a), detail::format_value(b));
+    if (a == b) return -std::numeric_limits<Real>::infinity();
+    if (a < 0 && b > 0) return log(boost::math::erf(b) - boost::math::erf(a));
+    if (b <= 0) return log_erfc_difference(Real(-b), Real(-a));  // erfc(a)−erfc(b) = erfc(−b)−erfc(−a)
+    const Real la = log_erfc(a);
+    const Real lb = log_erfc(b);
+    if (lb - la < -boost::math::constants::ln_two<Real>()) return log_diff_exp(la, lb);
+    // Close arguments: (2/√π) e^{-a²} ∫_0^{b−a} e^{-2as−s²} ds, an integrand within a
+    // factor two of one over the interval, so a fixed Gauss–Legendre rule is exact.
+    const Real h = b - a;
+    const Real integral = boost::math::quadrature::gauss<Real, 30>::integrate(
+        [&](const Real& s) { return exp(-s * (2 * a + s)); }, Real(0), h);
+    return log(2 / boost::math::constants::root_pi<Real>()) - a * a + log(integral);
+}
+
+}  // namespace crushprob
+
+#endif

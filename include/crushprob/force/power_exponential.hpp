@@ -1,0 +1,98 @@
+#ifndef CRUSHPROB_FORCE_POWER_EXPONENTIAL_HPP
+#define CRUSHPROB_FORCE_POWER_EXPONENTIAL_HPP
+
+/// \file
+/// The shifted power-exponential g(f) = (f+a)^b e^{-cf-d} of the paper's Eq. 1.
+
+#include <crushprob/core/error.hpp>
+#include <crushprob/core/special_functions.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace crushprob {
+
+/// Shifted power-exponential pdf of the normalised max force, g(f) = (f+a)^b
+/// e^{-cf-d} on f ≥ 0 (Eq. 1: a = 2.6, b = 53, c = 15, d = 54).
+///
+/// As printed, Eq. 1 has mass 0.39979: mass() and mean() expose that, and
+/// normalised() returns the copy with d shifted by ln(mass). The survival is
+/// the closed form S(x) = e^{ca−d} c^{−(b+1)} Γ(b+1, c(x+a)), evaluated in log
+/// space because (f+a)^b overflows long before the product does.
+template <class Real>
+class power_exponential_force {
+public:
+    using real_type = Real;
+    static constexpr bool size_conditional = false;
+
+    /// \param a shift ≥ 0 \param b power ≥ 0 \param c decay rate > 0 \param d offset, finite
+    power_exponential_force(Real a, Real b, Real c, Real d) : a_(a), b_(b), c_(c), d_(d) {
+        detail::require_non_negative("power_exponential_force", "a", a);
+        detail::require_non_negative("power_exponential_force", "b", b);
+        detail::require_positive("power_exponential_force", "c", c);
+        detail::require_finite("power_exponential_force", "d", d);
+        using std::log;
+        log_c_ = log(c_);
+        log_prefactor_ = c_ * a_ - d_ - (b_ + 1) * log_c_;
+    }
+
+    Real a() const { return a_; }
+    Real b() const { return b_; }
+    Real c() const { return c_; }
+    Real d() const { return d_; }
+    Real domain_lower() const { return Real(0); }
+
+    Real log_pdf(const Real& f) const {
+        using std::log;
+        if (f < 0) return -std::numeric_limits<Real>::infinity();
+        if (b_ == 0) return -c_ * f - d_;  // avoids 0·log(0) when a = f = 0
+        return b_ * log(f + a_) - c_ * f - d_;
+    }
+    Real pdf(const Real& f) const {
+        using std::exp;
+        return exp(log_pdf(f));
+    }
+    /// ln S(x) = ln g(x) − ln c + ln(Γ(b+1, z) e^z z^{−b}), z = c(x+a): the closed
+    /// form written relative to g(x), which avoids cancelling ln Γ(b+1) against
+    /// (b+1) ln c.
+    Real log_survival(const Real& x) const {
+        const Real xc = x > 0 ? x : Real(0);
+        const Real z = c_ * (xc + a_);
+        if (z > 0) return log_pdf(xc) - log_c_ + log_upper_incomplete_gamma_ratio(Real(b_ + 1), z);
+        return log_prefactor_ + boost::math::lgamma(Real(b_ + 1));  // a = x = 0: Γ(b+1, 0) = Γ(b+1)
+    }
+    Real survival(const Real& x) const {
+        using std::exp;
+        return exp(log_survival(x));
+    }
+    /// g(x)/S(x), the decay rate of the survival at x.
+    Real hazard(const Real& x) const {
+        using std::exp;
+        return exp(log_pdf(x) - log_survival(x));
+    }
+
+    /// ∫_0^∞ g = S(0).
+    Real mass() const { return survival(Real(0)); }
+    /// ∫_0^∞ f g / mass. With M_k = ∫_0^∞ (f+a)^k g: M_1/M_0 = Γ(b+2, ca)/(c Γ(b+1, ca)),
+    /// which is a · e^{r(b+2) − r(b+1)} in terms of the ratio r(s) = ln(Γ(s, ca) e^{ca} (ca)^{1−s}).
+    Real mean() const {
+        using std::exp;
+        if (a_ == 0) return (b_ + 1) / c_;
+        const Real z = c_ * a_;
+        return a_ * exp(log_upper_incomplete_gamma_ratio(Real(b_ + 2), z) -
+                        log_upper_incomplete_gamma_ratio(Real(b_ + 1), z)) - a_;
+    }
+    /// A copy with mass one: d shifted by ln(mass).
+    power_exponential_force normalised() const {
+        return power_exponential_force(a_, b_, c_, d_ + log_survival(Real(0)));
+    }
+
+private:
+    Real a_, b_, c_, d_;
+    Real log_c_;
+    Real log_prefactor_;
+};
+
+}  // namespace crushprob
+
+#endif

@@ -1,0 +1,52 @@
+#ifndef CRUSHPROB_TEST_SUPPORT_HPP
+#define CRUSHPROB_TEST_SUPPORT_HPP
+
+// Shared helpers of the test suites: the 50-digit reference type, relative
+// differences, and assertions on the messages of rejected input.
+
+#include <gtest/gtest.h>
+
+#include <boost/multiprecision/cpp_bin_float.hpp>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+namespace crushprob_test {
+
+using reference_real = boost::multiprecision::cpp_bin_float_50;
+
+inline double relative_difference(double value, const reference_real& reference) {
+    const double ref = static_cast<double>(reference);
+    if (ref == 0) return std::abs(value);
+    return std::abs(static_cast<double>((reference_real(value) - reference) / reference));
+}
+
+/// |a − b| / max(1, |b|): the error measure for logarithms, absolute near zero.
+inline double log_difference(double value, const reference_real& reference) {
+    const double ref = static_cast<double>(reference);
+    const double scale = std::abs(ref) > 1 ? std::abs(ref) : 1.0;
+    return std::abs(static_cast<double>(reference_real(value) - reference)) / scale;
+}
+
+/// Expects `action` to throw E whose message contains every fragment.
+template <class E = std::invalid_argument>
+::testing::AssertionResult throws_naming(const std::function<void()>& action,
+                                          std::initializer_list<std::string> fragments) {
+    try {
+        action();
+    } catch (const E& error) {
+        const std::string message = error.what();
+        for (const auto& fragment : fragments)
+            if (message.find(fragment) == std::string::npos)
+                return ::testing::AssertionFailure() << "message \"" << message << "\" lacks \"" << fragment << "\"";
+        return ::testing::AssertionSuccess();
+    } catch (const std::exception& other) {
+        return ::testing::AssertionFailure() << "threw the wrong type: " << other.what();
+    }
+    return ::testing::AssertionFailure() << "did not throw";
+}
+
+}  // namespace crushprob_test
+
+#endif
