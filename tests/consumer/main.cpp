@@ -1,14 +1,15 @@
-// A consumer of the installed package: finds crushprob with find_package and uses it.
+// A consumer of the installed package: finds crushprob with find_package and
+// computes the paper's Eq. 8 at F̄ = 40 N.
 #include <crushprob/crushprob.hpp>
 
+#include <cmath>
 #include <cstdio>
 
 int main() {
-    try {
-        crushprob::detail::require_positive("consumer", "beta", -1.0);
-    } catch (const crushprob::invalid_parameter& e) {
-        std::printf("%s\n", e.what());
-        return 0;
-    }
-    return 1;
+    const auto scene = crushprob::make_scene(crushprob::exponential_tail_force<double>(247, 3.77, 2),
+                                             crushprob::power_law_strength<double>(0.0395, -0.5, 160, 640));
+    const auto p = crushprob::crush_probability(scene, 40.0);
+    std::printf("P(40 N) = %.15g (valid: %d)\n", p.value, int(p.valid));
+    // shared/paper/NOTES.md: 5.9440861665464e-7
+    return std::abs(p.value / 5.9440861665464e-7 - 1) < 1e-12 && p.valid ? 0 : 1;
 }

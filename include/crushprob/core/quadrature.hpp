@@ -28,17 +28,18 @@ struct quadrature_result {
 
 namespace detail {
 
-/// One tanh–sinh integrator per real type: building its node tables is the
-/// expensive part, and the integrator is const (thread-safe) once built.
+/// One tanh–sinh integrator per real type and thread: building its node tables
+/// is the expensive part, and it extends them lazily, so threads do not share one.
+/// (Non-const: Boost 1.74's const integrate overloads do not resolve under g++ 12.)
 template <class Real>
-const boost::math::quadrature::tanh_sinh<Real>& shared_tanh_sinh() {
-    static const boost::math::quadrature::tanh_sinh<Real> integrator(15);
+boost::math::quadrature::tanh_sinh<Real>& shared_tanh_sinh() {
+    thread_local boost::math::quadrature::tanh_sinh<Real> integrator(15);
     return integrator;
 }
 
 template <class Real>
-const boost::math::quadrature::exp_sinh<Real>& shared_exp_sinh() {
-    static const boost::math::quadrature::exp_sinh<Real> integrator(12);
+boost::math::quadrature::exp_sinh<Real>& shared_exp_sinh() {
+    thread_local boost::math::quadrature::exp_sinh<Real> integrator(12);
     return integrator;
 }
 
@@ -55,17 +56,15 @@ void require_tolerance(const Real& relative_tolerance) {
 }  // namespace detail
 
 /// ∫_a^b f by tanh–sinh, robust to endpoint singularities and boundary layers.
-/// f takes (x, distance of x to the nearer endpoint) so that integrands may use
-/// the complement where x is within rounding of an endpoint.
 template <class Real, class F>
 quadrature_result<Real> integrate_tanh_sinh(F&& f, const Real& a, const Real& b, const Real& relative_tolerance) {
     detail::require_tolerance(relative_tolerance);
     quadrature_result<Real> result;
     std::size_t count = 0;
     std::size_t levels = 0;
-    auto counted = [&](Real x, Real complement) {
+    auto counted = [&](const Real& x) {
         ++count;
-        return f(x, complement);
+        return f(x);
     };
     result.value = detail::shared_tanh_sinh<Real>().integrate(counted, a, b, relative_tolerance,
                                                               &result.abs_error, &result.l1, &levels);

@@ -1,0 +1,6 @@
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(crushprob-cli crushprob_cli.cpp)
+set_target_properties(crushprob-cli PROPERTIES OUTPUT_NAME crushprob)
+target_link_libraries(crushprob-cli PRIVATE crushprob::crushprob crushprob_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS crushprob-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

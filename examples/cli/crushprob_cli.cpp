@@ -1,0 +1,78 @@
+// crushprob: the command-line face of the library.
+//   crushprob curve SCENE.json --fbar 10,20,80 [--tol 1e-12]
+//   crushprob curve SCENE.json --fbar-range 10:300:100 [--tol 1e-12]
+// prints CSV: F_mean,P,log10_P,abs_error,evaluations,valid
+
+#include <crushprob/io/scene_file.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct range_spec {
+    double first = 0, last = 0;
+    long count = 0;
+};
+
+// "A:B:N": N points from A to B inclusive, evenly spaced.
+range_spec parse_range(const std::string& text) {
+    range_spec r;
+    char c1 = 0, c2 = 0;
+    std::istringstream in(text);
+    if (!(in >> r.first >> c1 >> r.last >> c2 >> r.count) || c1 != ':' || c2 != ':' || !in.eof())
+        throw crushprob::invalid_parameter("crushprob: --fbar-range must be FIRST:LAST:COUNT, got '" + text + "'");
+    if (r.count < 1)
+        throw crushprob::invalid_parameter("crushprob: --fbar-range COUNT must be at least 1, got " + std::to_string(r.count));
+    return r;
+}
+
+std::vector<double> range_points(const range_spec& r) {
+    std::vector<double> points(static_cast<std::size_t>(r.count));
+    for (long k = 0; k < r.count; ++k)
+        points[static_cast<std::size_t>(k)] = r.count == 1 ? r.first : r.first + (r.last - r.first) * double(k) / double(r.count - 1);
+    return points;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"crushprob: probability that a grain crushes, from force, strength and size statistics"};
+    app.require_subcommand(1);
+
+    std::string scene_path;
+    std::vector<double> fbar;
+    std::string fbar_range;
+    double tolerance = 1e-12;
+    auto* curve = app.add_subcommand("curve", "P(F_mean) of a scene at each mean maximum force, as CSV");
+    curve->add_option("scene", scene_path, "scene file (JSON)")->required();
+    auto* list = curve->add_option("--fbar", fbar, "mean maximum forces F_mean [N], comma separated")->delimiter(',');
+    auto* range = curve->add_option("--fbar-range", fbar_range, "FIRST:LAST:COUNT evenly spaced F_mean [N]");
+    list->excludes(range);
+    curve->add_option("--tol", tolerance, "requested relative tolerance of P")->capture_default_str();
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (!fbar_range.empty()) fbar = range_points(parse_range(fbar_range));
+        if (fbar.empty()) throw crushprob::invalid_parameter("crushprob: give --fbar or --fbar-range");
+        const auto scene = crushprob::io::read_scene_file(scene_path);
+        crushprob::evaluation_options<double> options;
+        options.relative_tolerance = tolerance;
+        std::printf("F_mean,P,log10_P,abs_error,evaluations,valid\n");
+        for (double f : fbar) {
+            const auto r = crushprob::io::crush_probability(scene, f, options);
+            std::printf("%.17g,%.17g,%.17g,%.17g,%zu,%s\n", f, r.value, r.log_value / std::log(10.0), r.abs_error,
+                        r.evaluations, r.valid ? "true" : "false");
+        }
+    } catch (const std::exception& error) {
+        std::fprintf(stderr, "%s\n", error.what());
+        return 2;
+    }
+    return 0;
+}
