@@ -1,12 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+find_package(nlohmann_json 3 REQUIRED)
 
 # One GoogleTest executable per tests/unit/*.cpp, so a suite is added by adding a file.
 file(GLOB CRUSHPROB_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 foreach(src IN LISTS CRUSHPROB_UNIT_TESTS)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()

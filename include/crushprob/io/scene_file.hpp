@@ -193,6 +193,15 @@ inline scene_description parse_scene(const nlohmann::json& json) {
     scene_description scene{detail::parse_force(json.at("force")), detail::parse_strength(json.at("strength")),
                             no_size_model{}};
     if (json.contains("size")) scene.size = detail::parse_size(json.at("size"));
+    std::visit(
+        [](const auto& force, const auto& strength, const auto& size) {
+            using Force = std::decay_t<decltype(force)>;
+            using Strength = std::decay_t<decltype(strength)>;
+            if constexpr (crushprob::detail::needs_size_integral<Force, Strength>)
+                if (std::is_same_v<std::decay_t<decltype(size)>, no_size_model>)
+                    detail::field_reader::fail("size", "is missing: this force or strength model depends on grain size");
+        },
+        scene.force, scene.strength, scene.size);
     return scene;
 }
 
@@ -203,7 +212,8 @@ inline scene_description read_scene_file(const std::string& path) {
     nlohmann::json json;
     try {
         json = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& error) {
+    } catch (const nlohmann::json::exception& error) {
+        // Syntax errors and numbers out of double range (1e999) alike.
         throw scene_error("scene: " + path + ": not valid JSON: " + error.what());
     }
     try {
@@ -213,8 +223,8 @@ inline scene_description read_scene_file(const std::string& path) {
     }
 }
 
-/// P(F̄) of a run-time scene. A scene whose force or strength depends on size but
-/// that has no size model is rejected here, at run time.
+/// P(F̄) of a run-time scene (parse_scene has rejected size-dependent models
+/// without a size model; a description built by hand is checked here too).
 inline probability_result<double> crush_probability(const scene_description& scene, double mean_force,
                                                     const evaluation_options<double>& options = {}) {
     return std::visit(
@@ -224,7 +234,7 @@ inline probability_result<double> crush_probability(const scene_description& sce
             using Size = std::decay_t<decltype(size)>;
             if constexpr (crushprob::detail::needs_size_integral<Force, Strength> &&
                           std::is_same_v<Size, no_size_model>) {
-                throw scene_error("scene: field 'size' is missing: this force or strength model depends on grain size");
+                detail::field_reader::fail("size", "is missing: this force or strength model depends on grain size");
             } else {
                 return crushprob::crush_probability(make_scene(force, strength, size), mean_force, options);
             }

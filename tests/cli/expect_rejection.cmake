@@ -1,0 +1,18 @@
+# Runs the CLI on a malformed scene: it must exit non-zero and print exactly one
+# line on stderr, matching PATTERN, and nothing on stdout.
+execute_process(COMMAND ${CLI} curve ${SCENE} --fbar 10 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "exit code 0 for ${SCENE}; stdout: ${out}")
+endif()
+string(STRIP "${err}" err_stripped)
+string(FIND "${err_stripped}" "\n" newline)
+if(NOT newline EQUAL -1)
+  message(FATAL_ERROR "more than one line on stderr:\n${err}")
+endif()
+if(NOT err_stripped MATCHES "${PATTERN}")
+  message(FATAL_ERROR "stderr \"${err_stripped}\" does not match \"${PATTERN}\"")
+endif()
+if(NOT out STREQUAL "")
+  message(FATAL_ERROR "unexpected stdout: ${out}")
+endif()
+message(STATUS "rejected as expected: ${err_stripped}")
