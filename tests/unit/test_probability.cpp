@@ -172,9 +172,9 @@ TEST(Eq13, WeibullStrengthPerSizeWithEq11MatchesFiftyDigits) {
                                      crushprob::weibull_characteristic_stress_strength<Real>(Real(3), Real(40e6), Real(1.5e-3)),
                                      crushprob::uniform_radius<Real>(Real(1e-3), Real(2e-3)));
     };
-    // The nested 50-digit quadrature is costly: a 1e-17 reference suffices to judge 1e-11.
+    // The nested 50-digit quadrature is costly: a 1e-14 reference suffices to judge 1e-11.
     crushprob::evaluation_options<reference_real> o;
-    o.relative_tolerance = reference_real("1e-17");
+    o.relative_tolerance = reference_real("1e-14");
     for (double f : {60.0}) {
         const auto r = crush_probability(make(0.0), f);
         const auto rr = crush_probability(make(reference_real(0)), reference_real(f), o);
