@@ -114,7 +114,8 @@ public:
         const Real& dj = diameters_[j];
         const Real gap = offset_in(j, index);
         const Real d = dj + gap;
-        return cumulative_[j] + coefficient_[j] * gap * (d + dj) / (2 * dj * dj * d * d);
+        // The D-dependent factor first: gap·(D + D_j)·c can underflow on its own.
+        return cumulative_[j] + coefficient_[j] * (gap * ((d + dj) / (2 * dj * dj * d * d)));
     }
     /// The smallest I with cdf(I) >= p, in closed form per segment. \param p in [0, 1]
     Real quantile(const Real& p) const {

@@ -8,6 +8,7 @@
 #include <crushprob/size/detail/invert_cdf.hpp>
 #include <crushprob/size/detail/normal.hpp>
 #include <crushprob/size/detail/radius_span.hpp>
+#include <crushprob/size/detail/working_precision.hpp>
 
 #include <boost/math/constants/constants.hpp>
 #include <boost/math/special_functions/erf.hpp>
@@ -23,7 +24,8 @@ namespace crushprob {
 ///
 /// With z(R) = (ln R - μ)/s, a = z(Rmin), b = z(Rmax) and Z = P(a < z < b):
 /// k(I) = (Rmax - Rmin) φ(z)/(s R Z), cdf(I) = P(a < z < z(R))/Z. The interval
-/// probabilities come from detail::std_normal_between, exact in either normal
+/// probabilities come from detail::std_normal_between (in long double for a
+/// double model, so that Z and P may underflow double), exact in either normal
 /// tail (erfc forms) and near the truncation points, where z(R) - a is taken
 /// as log1p((R - Rmin)/Rmin)/s rather than as a difference.
 template <class Real>
@@ -44,8 +46,10 @@ public:
         detail::require_positive(model, "log_sd", log_sd_);
         detail::require_positive(model, "r_min", r_min);
         detail::require_ordered(model, "r_min", r_min, "r_max", r_max);
-        a_ = (log(r_min) - log_mean_) / log_sd_;
-        mass_ = detail::std_normal_between(a_, index_gap(Real(1)));
+        a_ = (log(W(r_min)) - W(log_mean_)) / W(log_sd_);
+        const W full_gap = index_gap(Real(1));
+        b_ = a_ + full_gap;
+        mass_ = detail::std_normal_between(a_, full_gap);
         if (!(mass_ > 0) || !(boost::math::isfinite)(mass_))
             detail::throw_invalid(model, "r_max",
                                   "must leave [r_min, r_max] a positive probability under "
@@ -66,16 +70,25 @@ public:
     Real pdf(const Real& index) const {
         detail::require_index_argument(model, index);
         if (index < 0 || index > 1) return Real(0);
-        const Real r = span_.radius(model, index);
-        const Real z = a_ + index_gap(index);
-        return span_.width() * detail::std_normal_pdf(z) / (log_sd_ * r * mass_);
+        const W r(span_.radius(model, index));
+        const W z = a_ + index_gap(index);
+        return Real(W(span_.width()) * detail::std_normal_pdf(z) / (W(log_sd_) * r * mass_));
     }
     /// P(I_R <= I); 0 below 0, 1 above 1.
     Real cdf(const Real& index) const {
         detail::require_index_argument(model, index);
         if (!(index > 0)) return Real(0);
         if (!(index < 1)) return Real(1);
-        return detail::std_normal_between(a_, index_gap(index)) / mass_;
+        return Real(detail::std_normal_between(a_, index_gap(index)) / mass_);
+    }
+    /// P(I_R > I), computed as such: near I = 1 it keeps the digits that
+    /// 1 - cdf loses; 1 below 0, 0 above 1.
+    Real survival(const Real& index) const {
+        detail::require_index_argument(model, index);
+        if (!(index > 0)) return Real(1);
+        if (!(index < 1)) return Real(0);
+        const W gap = top_gap(index);
+        return Real(detail::std_normal_between(b_ - gap, gap) / mass_);
     }
     /// I with cdf(I) = p: the closed form z = Φ⁻¹(Φ(a) + pZ) through erfc⁻¹
     /// (from the upper tail when a > 0) as the start, polished by Newton on
@@ -86,19 +99,30 @@ public:
         detail::require_size_probability(model, p);
         if (p == 0) return Real(0);
         if (p == 1) return Real(1);
-        const Real r2 = boost::math::constants::root_two<Real>();
-        Real z = a_;
+        const W r2 = boost::math::constants::root_two<W>();
+        W z = a_;
         if (a_ > 0) {
-            const Real tail = detail::std_normal_survival(a_) - p * mass_;
+            const W tail = detail::std_normal_survival(a_) - W(p) * mass_;
             if (tail > 0 && tail < 1) z = r2 * boost::math::erfc_inv(2 * tail);
         } else {
-            const Real below = detail::std_normal_cdf(a_) + p * mass_;
+            const W below = detail::std_normal_cdf(a_) + W(p) * mass_;
             if (below > 0 && below < 1) z = -r2 * boost::math::erfc_inv(2 * below);
         }
-        const Real guess = (exp(log_mean_ + log_sd_ * z) - span_.r_min()) / span_.width();
-        auto cdf_of = [this](const Real& i) { return cdf(i); };
+        Real guess = Real((exp(W(log_mean_) + W(log_sd_) * z) - W(span_.r_min())) / W(span_.width()));
+        // Where p·Z is lost against Φ(a) the closed form says "Rmin"; there the
+        // cdf is linear to within I·k'(0)/k(0), and Newton needs a start on the
+        // right scale (bisection towards 1e-300 would take a thousand steps).
+        const Real linear = p / pdf(Real(0));
+        if (linear < Real(1e-4) || !(guess > 0)) guess = linear;
         auto pdf_of = [this](const Real& i) { return pdf(i); };
-        return detail::invert_index_cdf(model, cdf_of, pdf_of, p, guess);
+        if (p > Real(0.5)) {
+            // 1 - p is exact here; solving on the survival keeps the upper tail.
+            const Real q = 1 - p;
+            auto residual = [this, &q](const Real& i) { return q - survival(i); };
+            return detail::invert_index_cdf(model, residual, pdf_of, p, guess);
+        }
+        auto residual = [this, &p](const Real& i) { return cdf(i) - p; };
+        return detail::invert_index_cdf(model, residual, pdf_of, p, guess);
     }
     /// No interior kinks: an empty list.
     std::vector<Real> break_points() const { return {}; }
@@ -110,18 +134,27 @@ public:
 
 private:
     static constexpr const char* model = "truncated_lognormal_radius";
+    using W = detail::size_working_t<Real>;
 
     /// z(R(I)) - z(Rmin) = ln(1 + I (Rmax - Rmin)/Rmin)/s. Built from I, not
     /// from R(I): near Rmin the rounding of R would swamp R - Rmin.
-    Real index_gap(const Real& index) const {
-        return boost::math::log1p(index * span_.width() / span_.r_min()) / log_sd_;
+    W index_gap(const Real& index) const {
+        return boost::math::log1p(W(index) * W(span_.width()) / W(span_.r_min())) / W(log_sd_);
+    }
+
+    /// z(Rmax) - z(R(I)) = ln(1 + (1 - I)(Rmax - Rmin)/R)/s, from 1 - I for
+    /// the same reason near Rmax.
+    W top_gap(const Real& index) const {
+        const W r(span_.radius(model, index));
+        return boost::math::log1p((1 - W(index)) * W(span_.width()) / r) / W(log_sd_);
     }
 
     Real log_mean_;
     Real log_sd_;
     detail::radius_span<Real> span_;
-    Real a_ = 0;
-    Real mass_ = 0;
+    W a_ = 0;      // z(Rmin)
+    W b_ = 0;      // z(Rmax)
+    W mass_ = 0;   // Z = P(z(Rmin) < z < z(Rmax))
 };
 
 }  // namespace crushprob

@@ -2,7 +2,7 @@
 #define CRUSHPROB_SIZE_DETAIL_INVERT_CDF_HPP
 
 /// \file
-/// Safeguarded Newton iteration for I with cdf(I) = p on [0, 1].
+/// Safeguarded Newton iteration for the I in [0, 1] where a cdf reaches p.
 
 #include <crushprob/core/error.hpp>
 
@@ -13,14 +13,17 @@
 namespace crushprob {
 namespace detail {
 
-/// Solves cdf(I) = p for I in [0, 1], starting from guess, with cdf increasing
-/// and pdf its derivative. Newton converges quadratically from a close guess;
-/// a step leaving the current bracket is replaced by bisection, so a poor
-/// guess costs iterations, never the answer.
+/// Solves residual(I) = 0 for I in [0, 1], where residual increases from
+/// negative at 0 to non-negative at 1 and slope is its derivative, starting
+/// from guess. Newton converges quadratically from a close guess; a step
+/// leaving the current bracket is replaced by bisection, so a poor guess
+/// costs iterations, never the answer. The residual is the caller's choice
+/// so that it can keep its digits (cdf(I) - p, or 1 - p - survival(I) near 1).
+/// \param p only quoted in the error message
 /// \throws computation_error when 200 iterations do not converge
-template <class Real, class Cdf, class Pdf>
-Real invert_index_cdf(const char* model, const Cdf& cdf, const Pdf& pdf, const Real& p,
-                      Real guess) {
+template <class Real, class Residual, class Slope>
+Real invert_index_cdf(const char* model, const Residual& residual, const Slope& slope,
+                      const Real& p, Real guess) {
     using std::abs;
     const Real tolerance = 4 * std::numeric_limits<Real>::epsilon();
     Real lo = 0;
@@ -28,14 +31,14 @@ Real invert_index_cdf(const char* model, const Cdf& cdf, const Pdf& pdf, const R
     Real x = guess;
     if (!(x >= lo && x <= hi)) x = Real(0.5);
     for (int iteration = 0; iteration < 200; ++iteration) {
-        const Real residual = cdf(x) - p;
-        if (residual == 0) return x;
-        if (residual < 0)
+        const Real value = residual(x);
+        if (value == 0) return x;
+        if (value < 0)
             lo = x;
         else
             hi = x;
-        const Real slope = pdf(x);
-        Real next = slope > 0 ? x - residual / slope : lo;
+        const Real derivative = slope(x);
+        Real next = derivative > 0 ? x - value / derivative : lo;
         if (!(next > lo && next < hi)) next = (lo + hi) / 2;
         if (abs(next - x) <= tolerance * abs(next) || hi - lo <= tolerance * abs(next)) return next;
         x = next;
