@@ -38,7 +38,7 @@ enum class size_basis {
 /// N_j + (c_j/W)(D - D_j)(D + D_j)/(2 D_j² D²) on segment j (docs/theory.md).
 /// Rmin = D_0/2, Rmax = D_{n-1}/2.
 template <class Real>
-class sieve_table_size {
+class sieve_table_size : public detail::radius_span<Real> {
 public:
     using real_type = Real;
 
@@ -48,8 +48,8 @@ public:
     /// \throws invalid_parameter naming the offending row, e.g. 'diameters_m[3]'
     sieve_table_size(std::vector<Real> diameters_m, std::vector<Real> percent_passing,
                      size_basis basis)
-        : basis_(basis), diameters_(std::move(diameters_m)),
-          span_(validate(diameters_, percent_passing)) {
+        : detail::radius_span<Real>(model, validated_radii(diameters_m, percent_passing)),
+          basis_(basis), diameters_(std::move(diameters_m)) {
         const std::size_t n = diameters_.size();
         const Real d0 = diameters_.front();
         const Real width = diameters_.back() - d0;
@@ -82,14 +82,9 @@ public:
         cumulative_.back() = Real(1);
     }
 
-    /// Rmin = D_0/2 [m].
-    Real radius_min() const { return span_.r_min(); }
-    /// Rmax = D_{n-1}/2 [m].
-    Real radius_max() const { return span_.r_max(); }
-    /// R(I) [m]. \param index I in [0, 1]
-    Real radius(const Real& index) const { return span_.radius(model, index); }
-    /// I(R). \param radius R in [Rmin, Rmax] [m]
-    Real index(const Real& radius) const { return span_.index(model, radius); }
+    // radius_min() = D_0/2, radius_max() = D_{n-1}/2, radius(I), index(R):
+    // from detail::radius_span.
+
     /// The basis the table was given in.
     size_basis basis() const { return basis_; }
 
@@ -152,9 +147,9 @@ private:
         return std::string(name) + "[" + std::to_string(j) + "]";
     }
 
-    /// Checks the table and returns its radius span.
-    static detail::radius_span<Real> validate(const std::vector<Real>& d,
-                                              const std::vector<Real>& percent) {
+    /// Checks the table; returns (Rmin, Rmax) = half its first and last diameters.
+    static std::pair<Real, Real> validated_radii(const std::vector<Real>& d,
+                                                 const std::vector<Real>& percent) {
         if (d.size() < 2)
             detail::throw_invalid(model, "diameters_m", "must have at least two rows",
                                   std::to_string(d.size()) + " rows");
@@ -186,7 +181,7 @@ private:
         if (percent.back() != 100)
             detail::throw_invalid(model, row("percent_passing", percent.size() - 1).c_str(),
                                   "must be 100", detail::format_value(percent.back()));
-        return detail::radius_span<Real>(d.front() / 2, d.back() / 2);
+        return {d.front() / 2, d.back() / 2};
     }
 
     /// The segment j with nodes_[j] <= I < nodes_[j+1] (the last one for I = 1).
@@ -205,7 +200,6 @@ private:
 
     size_basis basis_;
     std::vector<Real> diameters_;
-    detail::radius_span<Real> span_;
     std::vector<Real> nodes_;
     std::vector<Real> cumulative_;
     std::vector<Real> coefficient_;

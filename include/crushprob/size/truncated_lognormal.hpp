@@ -29,7 +29,7 @@ namespace crushprob {
 /// tail (erfc forms) and near the truncation points, where z(R) - a is taken
 /// as log1p((R - Rmin)/Rmin)/s rather than as a difference.
 template <class Real>
-class truncated_lognormal_radius {
+class truncated_lognormal_radius : public detail::radius_span<Real> {
 public:
     using real_type = Real;
 
@@ -40,7 +40,7 @@ public:
     /// \throws invalid_parameter also when [Rmin, Rmax] carries no probability
     ///         representable in Real (naming 'r_max')
     truncated_lognormal_radius(Real log_mean, Real log_sd, Real r_min, Real r_max)
-        : log_mean_(log_mean), log_sd_(log_sd), span_(r_min, r_max) {
+        : detail::radius_span<Real>(model, r_min, r_max), log_mean_(log_mean), log_sd_(log_sd) {
         using std::log;
         detail::require_finite(model, "log_mean", log_mean_);
         detail::require_positive(model, "log_sd", log_sd_);
@@ -57,22 +57,15 @@ public:
                                   detail::format_value(r_max));
     }
 
-    /// Rmin [m].
-    Real radius_min() const { return span_.r_min(); }
-    /// Rmax [m].
-    Real radius_max() const { return span_.r_max(); }
-    /// R(I) [m]. \param index I in [0, 1]
-    Real radius(const Real& index) const { return span_.radius(model, index); }
-    /// I(R). \param radius R in [Rmin, Rmax] [m]
-    Real index(const Real& radius) const { return span_.index(model, radius); }
+    // radius_min(), radius_max(), radius(I), index(R): from detail::radius_span.
 
     /// k(I), the density in I (Jacobian Rmax - Rmin); 0 outside [0, 1].
     Real pdf(const Real& index) const {
         detail::require_index_argument(model, index);
         if (index < 0 || index > 1) return Real(0);
-        const W r(span_.radius(model, index));
+        const W r(this->radius(index));
         const W z = a_ + index_gap(index);
-        return Real(W(span_.width()) * detail::std_normal_pdf(z) / (W(log_sd_) * r * mass_));
+        return Real(W(this->radius_width()) * detail::std_normal_pdf(z) / (W(log_sd_) * r * mass_));
     }
     /// P(I_R <= I); 0 below 0, 1 above 1.
     Real cdf(const Real& index) const {
@@ -108,7 +101,7 @@ public:
             const W below = detail::std_normal_cdf(a_) + W(p) * mass_;
             if (below > 0 && below < 1) z = -r2 * boost::math::erfc_inv(2 * below);
         }
-        Real guess = Real((exp(W(log_mean_) + W(log_sd_) * z) - W(span_.r_min())) / W(span_.width()));
+        Real guess = Real((exp(W(log_mean_) + W(log_sd_) * z) - W(this->radius_min())) / W(this->radius_width()));
         // Where p·Z is lost against Φ(a) the closed form says "Rmin"; there the
         // cdf is linear to within I·k'(0)/k(0), and Newton needs a start on the
         // right scale (bisection towards 1e-300 would take a thousand steps).
@@ -139,19 +132,18 @@ private:
     /// z(R(I)) - z(Rmin) = ln(1 + I (Rmax - Rmin)/Rmin)/s. Built from I, not
     /// from R(I): near Rmin the rounding of R would swamp R - Rmin.
     W index_gap(const Real& index) const {
-        return boost::math::log1p(W(index) * W(span_.width()) / W(span_.r_min())) / W(log_sd_);
+        return boost::math::log1p(W(index) * W(this->radius_width()) / W(this->radius_min())) / W(log_sd_);
     }
 
     /// z(Rmax) - z(R(I)) = ln(1 + (1 - I)(Rmax - Rmin)/R)/s, from 1 - I for
     /// the same reason near Rmax.
     W top_gap(const Real& index) const {
-        const W r(span_.radius(model, index));
-        return boost::math::log1p((1 - W(index)) * W(span_.width()) / r) / W(log_sd_);
+        const W r(this->radius(index));
+        return boost::math::log1p((1 - W(index)) * W(this->radius_width()) / r) / W(log_sd_);
     }
 
     Real log_mean_;
     Real log_sd_;
-    detail::radius_span<Real> span_;
     W a_ = 0;      // z(Rmin)
     W b_ = 0;      // z(Rmax)
     W mass_ = 0;   // Z = P(z(Rmin) < z < z(Rmax))

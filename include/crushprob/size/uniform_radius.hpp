@@ -14,25 +14,19 @@ namespace crushprob {
 
 /// k(I) = 1 on [0, 1]: R uniform on [r_min, r_max] [m].
 template <class Real>
-class uniform_radius {
+class uniform_radius : public detail::radius_span<Real> {
 public:
     using real_type = Real;
 
     /// \param r_min Rmin > 0 [m], finite
     /// \param r_max Rmax > Rmin [m], finite
-    uniform_radius(Real r_min, Real r_max) : span_(r_min, r_max) {
+    uniform_radius(Real r_min, Real r_max) : detail::radius_span<Real>(model, r_min, r_max) {
         detail::require_positive(model, "r_min", r_min);
         detail::require_ordered(model, "r_min", r_min, "r_max", r_max);
     }
 
-    /// Rmin [m].
-    Real radius_min() const { return span_.r_min(); }
-    /// Rmax [m].
-    Real radius_max() const { return span_.r_max(); }
-    /// R = Rmin + I (Rmax - Rmin) [m]. \param index I in [0, 1]
-    Real radius(const Real& index) const { return span_.radius(model, index); }
-    /// I = (R - Rmin)/(Rmax - Rmin). \param radius R in [Rmin, Rmax] [m]
-    Real index(const Real& radius) const { return span_.index(model, radius); }
+    // radius_min(), radius_max(), radius(I), index(R): from detail::radius_span.
+
     /// k(I): 1 on [0, 1], 0 outside. \param index any I but NaN
     Real pdf(const Real& index) const {
         detail::require_index_argument(model, index);
@@ -55,7 +49,6 @@ public:
 
 private:
     static constexpr const char* model = "uniform_radius";
-    detail::radius_span<Real> span_;
 };
 
 }  // namespace crushprob
