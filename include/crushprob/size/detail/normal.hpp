@@ -32,14 +32,16 @@ Real std_normal_survival(const Real& z) {
     return boost::math::erfc(z / boost::math::constants::root_two<Real>()) / 2;
 }
 
-/// P(x < Z < x + h) for h >= 0, to full relative accuracy.
+/// P(x < Z < x + h) for h >= 0, to a few ε relative (docs/theory.md § 7.9).
 ///
 /// A difference of two cdf values loses digits when they are close:
 /// - short intervals, h (1 + max|t|) <= 1: 20-point Gauss–Legendre of the
-///   density, whose error there is below 1e-45 relative (the 40th derivative
-///   of e^{-t²/2} grows like (1 + |t|)^40, the rule's constant is ~1e-72 h^41);
+///   density, whose error there is below about 1e-44 relative (the rule's
+///   constant is 1.6e-72 h^41 and the 40th derivative of the density, He₄₀ φ,
+///   is at most ~1e28 φ or (h|t|)^40 φ / h^40 there);
 /// - otherwise both ends on one side of 0: the difference of the tail
-///   functions of that side, which then differ by a factor of e^{-1/2} or more;
+///   functions of that side, whose ratio is then at most e^{-0.19}, so that
+///   rounding is amplified by 6 at most;
 /// - ends on both sides of 0: the two erf values have opposite signs and add.
 template <class Real>
 Real std_normal_between(const Real& x, const Real& h) {
