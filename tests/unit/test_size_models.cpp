@@ -13,6 +13,8 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/multiprecision/cpp_bin_float.hpp>
 
+#include <crushprob_test_support.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +25,7 @@
 
 namespace {
 
-using mp = boost::multiprecision::cpp_bin_float_50;
+using mp = crushprob_test::reference_real;
 using mp_function = std::function<mp(const mp&)>;
 using crushprob::size_basis;
 
@@ -42,18 +44,10 @@ mp integrate(const mp_function& f, const mp& a, const mp& b) {
     return boost::math::quadrature::gauss_kronrod<mp, 31>::integrate(f, a, b, 12, mp(1e-35));
 }
 
-template <class F>
-void expect_invalid(F&& f, const std::string& parameter) {
-    try {
-        f();
-        ADD_FAILURE() << "no invalid_parameter thrown, expected one naming '" << parameter << "'";
-    } catch (const crushprob::invalid_parameter& e) {
-        EXPECT_NE(std::string(e.what()).find("'" + parameter + "'"), std::string::npos)
-            << e.what();
-    }
-}
-#define EXPECT_INVALID(expression, parameter) \
-    expect_invalid([&] { (void)(expression); }, parameter)
+/// The expression throws invalid_parameter naming the parameter (a string literal).
+#define EXPECT_INVALID(expression, parameter)                                        \
+    EXPECT_TRUE(crushprob_test::throws_naming<crushprob::invalid_parameter>(        \
+        [&] { (void)(expression); }, {"'" parameter "'"}))
 
 /// A grid of radius indices dense at both ends, where the tails live.
 std::vector<double> index_grid(const std::vector<double>& extra = {}) {

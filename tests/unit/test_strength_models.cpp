@@ -19,6 +19,8 @@
 #include <boost/math/special_functions/expm1.hpp>
 #include <boost/multiprecision/cpp_bin_float.hpp>
 
+#include <crushprob_test_support.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,7 +31,7 @@
 
 namespace {
 
-using mp = boost::multiprecision::cpp_bin_float_50;
+using mp = crushprob_test::reference_real;
 using mp_function = std::function<mp(const mp&)>;
 using crushprob::strength_dependence;
 
@@ -50,18 +52,10 @@ mp integrate(const mp_function& f, const mp& a, const mp& b) {
     return boost::math::quadrature::gauss_kronrod<mp, 31>::integrate(f, a, b, 20, mp(1e-35));
 }
 
-template <class F>
-void expect_invalid(F&& f, const std::string& parameter) {
-    try {
-        f();
-        ADD_FAILURE() << "no invalid_parameter thrown, expected one naming '" << parameter << "'";
-    } catch (const crushprob::invalid_parameter& e) {
-        EXPECT_NE(std::string(e.what()).find("'" + parameter + "'"), std::string::npos)
-            << e.what();
-    }
-}
-#define EXPECT_INVALID(expression, parameter) \
-    expect_invalid([&] { (void)(expression); }, parameter)
+/// The expression throws invalid_parameter naming the parameter (a string literal).
+#define EXPECT_INVALID(expression, parameter)                                        \
+    EXPECT_TRUE(crushprob_test::throws_naming<crushprob::invalid_parameter>(        \
+        [&] { (void)(expression); }, {"'" parameter "'"}))
 
 /// pdf, cdf and survival on phis, quantile on ps, double against 50 digits.
 template <class Double, class Multi>
