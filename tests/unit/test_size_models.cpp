@@ -360,6 +360,30 @@ TEST(TruncatedLognormalRadius, DoubleAgreesWithFiftyDigitsIntoTheTails) {
     }
 }
 
+TEST(SizeModels, LongDoubleAgreesWithFiftyDigits) {
+    using ld = long double;
+    auto close = [](ld x, const mp& ref) {
+        return static_cast<ld>(abs((mp(x) - ref) / ref)) <= 1e-16L;
+    };
+    const crushprob::truncated_lognormal_radius<ld> t(-6.5L, 0.25L, 1e-3L, 2e-3L);
+    const crushprob::truncated_lognormal_radius<mp> tm(mp(-6.5L), mp(0.25L), mp(1e-3L), mp(2e-3L));
+    const crushprob::sieve_table_size<ld> st({1e-3L, 2e-3L, 4e-3L}, {0.0L, 30.0L, 100.0L}, size_basis::mass);
+    const crushprob::sieve_table_size<mp> stm({mp(1e-3L), mp(2e-3L), mp(4e-3L)}, {mp(0), mp(30), mp(100)},
+                                              size_basis::mass);
+    for (ld i : {1e-9L, 0.2L, 0.7L}) {
+        EXPECT_TRUE(close(t.pdf(i), tm.pdf(mp(i)))) << i;
+        EXPECT_TRUE(close(t.cdf(i), tm.cdf(mp(i)))) << i;
+        EXPECT_TRUE(close(st.pdf(i), stm.pdf(mp(i)))) << i;
+        EXPECT_TRUE(close(st.cdf(i), stm.cdf(mp(i)))) << i;
+    }
+    for (ld p : {1e-12L, 0.4L, 0.95L}) {
+        EXPECT_TRUE(close(t.quantile(p), tm.quantile(mp(p)))) << p;
+        EXPECT_TRUE(close(st.quantile(p), stm.quantile(mp(p)))) << p;
+    }
+    const crushprob::uniform_radius<ld> u(1e-3L, 2e-3L);
+    EXPECT_EQ(u.radius(1.0L), 2e-3L);
+}
+
 TEST(TruncatedLognormalRadius, RejectsBadInput) {
     using S = crushprob::truncated_lognormal_radius<double>;
     for (double bad : {nan, inf, -inf}) EXPECT_INVALID(S(bad, 0.3, 1e-3, 2e-3), "log_mean");

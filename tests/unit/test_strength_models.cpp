@@ -302,6 +302,55 @@ TEST(WeibullCharacteristicStress, DoubleAgreesWithFiftyDigits) {
     }
 }
 
+TEST(WeibullCharacteristicStress, CdfIsIntegralOfPdfAtEachRadius) {
+    const crushprob::weibull_characteristic_stress_strength<mp> m(mp(2.5), mp(40e6), mp(1.5e-3));
+    for (double r : {1e-3, 2e-3}) {
+        const mp radius(r);
+        const mp lambda = m.scale(radius);
+        // Panels clear of 0, where Φ^{1.5} defeats 30-digit Gauss–Kronrod.
+        for (double f : {0.05, 1.0, 2.5}) {
+            const mp a = mp(f) * lambda;
+            const mp b = mp(f + 0.5) * lambda;
+            const mp area = integrate([&](const mp& phi) { return m.pdf(phi, radius); }, a, b);
+            EXPECT_LT(static_cast<double>(abs((m.cdf(b, radius) - m.cdf(a, radius) - area) / area)), 1e-28);
+            EXPECT_LT(static_cast<double>(abs((m.survival(a, radius) - m.survival(b, radius) - area) / area)),
+                      1e-28);
+        }
+    }
+}
+
+TEST(StrengthModels, LongDoubleAgreesWithFiftyDigits) {
+    using ld = long double;
+    const ld tolerance = 1e-16L;
+    auto close = [&](ld x, const mp& ref) {
+        return static_cast<ld>(abs((mp(x) - ref) / ref)) <= tolerance;
+    };
+    const auto pl = eq3<ld>();
+    const auto plm = eq3<mp>();
+    const crushprob::weibull_strength<ld> w(2.0L, 300.0L);
+    const crushprob::weibull_strength<mp> wm{mp(2.0L), mp(300.0L)};
+    const crushprob::lognormal_strength<ld> ln(5.7L, 0.3L);
+    const crushprob::lognormal_strength<mp> lnm{mp(5.7L), mp(0.3L)};
+    const crushprob::weibull_characteristic_stress_strength<ld> wc(3.0L, 40e6L, 1.5e-3L);
+    const crushprob::weibull_characteristic_stress_strength<mp> wcm(mp(3.0L), mp(40e6L), mp(1.5e-3L));
+    for (ld phi : {170.0L, 300.0L, 639.0L}) {
+        EXPECT_TRUE(close(pl.survival(phi), plm.survival(mp(phi)))) << phi;
+        EXPECT_TRUE(close(w.survival(phi), wm.survival(mp(phi)))) << phi;
+        EXPECT_TRUE(close(w.pdf(phi), wm.pdf(mp(phi)))) << phi;
+        EXPECT_TRUE(close(ln.cdf(phi), lnm.cdf(mp(phi)))) << phi;
+        EXPECT_TRUE(close(wc.survival(phi, 1e-3L), wcm.survival(mp(phi), mp(1e-3L)))) << phi;
+    }
+    for (ld p : {1e-10L, 0.3L, 0.9L}) {
+        EXPECT_TRUE(close(pl.quantile(p), plm.quantile(mp(p)))) << p;
+        EXPECT_TRUE(close(w.quantile(p), wm.quantile(mp(p)))) << p;
+        EXPECT_TRUE(close(ln.quantile(p), lnm.quantile(mp(p)))) << p;
+    }
+    const crushprob::characteristic_stress_strength<ld> cs(40e6L);
+    EXPECT_TRUE(close(cs.strength(1.3e-3L), mp(4) * mp(40e6L) * mp(1.3e-3L) * mp(1.3e-3L)));
+    const crushprob::uniform_strength<ld> u(160.0L, 640.0L);
+    EXPECT_EQ(u.cdf(280.0L), 0.25L);
+}
+
 TEST(WeibullCharacteristicStress, RejectsBadInput) {
     using S = crushprob::weibull_characteristic_stress_strength<double>;
     for (double bad : {nan, inf, 0.0, -1.0}) {

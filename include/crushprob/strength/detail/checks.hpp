@@ -30,6 +30,7 @@ void require_radius_argument(const char* model, const Real& radius) {
     require_positive(model, "R", radius);
 }
 
+/// +∞ of Real: the upper end of an unbounded support.
 template <class Real>
 Real infinity() {
     static_assert(std::numeric_limits<Real>::has_infinity,
