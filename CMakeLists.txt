@@ -5,6 +5,10 @@ project(crushprob VERSION 0.1.0 LANGUAGES CXX
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# Plain C++17: with GNU extensions Boost.Math routes constants through __float128,
+# which would need libquadmath in every consumer.
+set(CMAKE_CXX_EXTENSIONS OFF)
+
 option(CRUSHPROB_BUILD_TESTS "Build the test suites" ${PROJECT_IS_TOP_LEVEL})
 option(CRUSHPROB_BUILD_EXAMPLES "Build the example programs (CLI, DEM kernel, figures)" ${PROJECT_IS_TOP_LEVEL})
 option(CRUSHPROB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})

@@ -1,11 +1,6 @@
 // Size models: double against cpp_bin_float_50, cdf against the integral of
 // the pdf, quantile round trips, grading tables by number and by mass, bad input.
 
-// Under -std=gnu++17 Boost.Math writes its multiprecision constants as
-// __float128 literals, whose conversion needs libquadmath, which the test
-// targets do not link; long double literals are exact enough for them.
-#define BOOST_MATH_DISABLE_FLOAT128
-
 #include <crushprob/size/sieve_table.hpp>
 #include <crushprob/size/truncated_lognormal.hpp>
 #include <crushprob/size/uniform_radius.hpp>

@@ -4,7 +4,6 @@
 // Under -std=gnu++17 Boost.Math writes its multiprecision constants as
 // __float128 literals, whose conversion needs libquadmath, which the test
 // targets do not link; long double literals are exact enough for them.
-#define BOOST_MATH_DISABLE_FLOAT128
 #include <crushprob/size/uniform_radius.hpp>
 #include <crushprob/strength/callable.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>

@@ -8,7 +8,7 @@
 #include <crushprob/size/detail/invert_cdf.hpp>
 #include <crushprob/size/detail/normal.hpp>
 #include <crushprob/size/detail/radius_span.hpp>
-#include <crushprob/size/detail/working_precision.hpp>
+#include <crushprob/core/working_precision.hpp>
 
 #include <boost/math/constants/constants.hpp>
 #include <boost/math/special_functions/erf.hpp>
@@ -127,7 +127,7 @@ public:
 
 private:
     static constexpr const char* model = "truncated_lognormal_radius";
-    using W = detail::size_working_t<Real>;
+    using W = detail::working_precision_t<Real>;
 
     /// z(R(I)) - z(Rmin) = ln(1 + I (Rmax - Rmin)/Rmin)/s. Built from I, not
     /// from R(I): near Rmin the rounding of R would swamp R - Rmin.

@@ -7,7 +7,7 @@
 #include <crushprob/core/error.hpp>
 #include <crushprob/strength/dependence.hpp>
 #include <crushprob/strength/detail/checks.hpp>
-#include <crushprob/strength/detail/working_precision.hpp>
+#include <crushprob/core/working_precision.hpp>
 
 #include <boost/math/constants/constants.hpp>
 #include <boost/math/special_functions/erf.hpp>
@@ -36,7 +36,7 @@ public:
         using std::exp;
         detail::require_strength_argument(model, phi);
         if (!(phi > 0) || (boost::math::isinf)(phi)) return Real(0);
-        using W = detail::strength_working_t<Real>;
+        using W = detail::working_precision_t<Real>;
         const W z = standardised(phi);
         return Real(exp(-z * z / 2) * boost::math::constants::one_div_root_two_pi<W>() /
                     (W(log_sd_) * W(phi)));
@@ -46,7 +46,7 @@ public:
         detail::require_strength_argument(model, phi);
         if (!(phi > 0)) return Real(0);
         if ((boost::math::isinf)(phi)) return Real(1);
-        using W = detail::strength_working_t<Real>;
+        using W = detail::working_precision_t<Real>;
         return Real(boost::math::erfc(-standardised(phi) / boost::math::constants::root_two<W>()) / 2);
     }
     /// erfc(z/√2)/2, computed directly: accurate in the upper tail.
@@ -54,7 +54,7 @@ public:
         detail::require_strength_argument(model, phi);
         if (!(phi > 0)) return Real(1);
         if ((boost::math::isinf)(phi)) return Real(0);
-        using W = detail::strength_working_t<Real>;
+        using W = detail::working_precision_t<Real>;
         return Real(boost::math::erfc(standardised(phi) / boost::math::constants::root_two<W>()) / 2);
     }
     /// exp(μ - s√2 erfc⁻¹(2p)) [N]: the erfc⁻¹ form keeps small p accurate.
@@ -64,7 +64,7 @@ public:
         detail::require_probability(model, p);
         if (p == 0) return Real(0);
         if (p == 1) return detail::infinity<Real>();
-        using W = detail::strength_working_t<Real>;
+        using W = detail::working_precision_t<Real>;
         return Real(exp(W(log_mean_) - W(log_sd_) * boost::math::constants::root_two<W>() *
                                            boost::math::erfc_inv(2 * W(p))));
     }
@@ -87,9 +87,9 @@ private:
 
     /// z = (ln Φ - μ)/s in the working precision: erfc(z/√2) and e^{-z²/2}
     /// amplify the rounding of z by about z².
-    detail::strength_working_t<Real> standardised(const Real& phi) const {
+    detail::working_precision_t<Real> standardised(const Real& phi) const {
         using std::log;
-        using W = detail::strength_working_t<Real>;
+        using W = detail::working_precision_t<Real>;
         return (log(W(phi)) - W(log_mean_)) / W(log_sd_);
     }
 

@@ -8,7 +8,7 @@
 #include <crushprob/strength/dependence.hpp>
 #include <crushprob/strength/detail/checks.hpp>
 #include <crushprob/strength/detail/weibull_math.hpp>
-#include <crushprob/strength/detail/working_precision.hpp>
+#include <crushprob/core/working_precision.hpp>
 
 namespace crushprob {
 
@@ -62,7 +62,7 @@ public:
 
 private:
     static constexpr const char* model = "weibull_strength";
-    using W = detail::strength_working_t<Real>;
+    using W = detail::working_precision_t<Real>;
     Real shape_;
     Real scale_;
 };

@@ -9,7 +9,7 @@
 #include <crushprob/strength/dependence.hpp>
 #include <crushprob/strength/detail/checks.hpp>
 #include <crushprob/strength/detail/weibull_math.hpp>
-#include <crushprob/strength/detail/working_precision.hpp>
+#include <crushprob/core/working_precision.hpp>
 
 #include <cmath>
 
@@ -85,7 +85,7 @@ public:
 private:
     static constexpr const char* model = "weibull_characteristic_stress_strength";
 
-    using W = detail::strength_working_t<Real>;
+    using W = detail::working_precision_t<Real>;
 
     /// The scale kept in the working precision: its rounding would be
     /// amplified by (Φ/λ)^m in the tail like any other.

@@ -4,7 +4,7 @@
 /// \file
 /// The two-parameter Weibull distribution on [0, ∞), shared by the plain and
 /// the size-scaled Weibull strength models. Arguments are checked by callers,
-/// who call these in detail::strength_working_t of their Real.
+/// who call these in detail::working_precision_t of their Real.
 
 #include <boost/math/special_functions/expm1.hpp>
 #include <boost/math/special_functions/fpclassify.hpp>
