@@ -1,9 +1,6 @@
 // Strength models: double against cpp_bin_float_50, cdf against the integral
 // of the pdf, quantile round trips, the paper's Eqs. 3, 9 and 14, bad input.
 
-// Under -std=gnu++17 Boost.Math writes its multiprecision constants as
-// __float128 literals, whose conversion needs libquadmath, which the test
-// targets do not link; long double literals are exact enough for them.
 #include <crushprob/size/uniform_radius.hpp>
 #include <crushprob/strength/callable.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>
