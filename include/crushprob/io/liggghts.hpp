@@ -1,0 +1,178 @@
+#ifndef CRUSHPROB_IO_LIGGGHTS_HPP
+#define CRUSHPROB_IO_LIGGGHTS_HPP
+
+/// \file
+/// Streaming reader of LIGGGHTS `compute pair/gran/local` data written with
+/// `dump local` (LIGGGHTS 3.x).
+///
+/// The compute writes its values in a fixed order whatever the order of the
+/// keywords on its command line (compute_pair_gran_local.cpp): pos (6: both
+/// centres), vel (6), id (3: both ids and a periodic-image flag), force (3,
+/// the total contact force), force_normal (3), force_tangential (3), torque
+/// (3), history (as many values as the pair style keeps, 3 for tangential
+/// history), contactArea (1), delta (1, the overlap), heatFlux (1). With no
+/// keyword it writes pos vel id force torque history contactArea. The dump
+/// names the columns `c_ID[1]`, `c_ID[2]`, ..., so the reader needs the
+/// keywords to know which is which: liggghts_layout does that arithmetic.
+///
+/// The normal force is |F·n| with n the unit vector between the centres
+/// (minimum image across periodic faces), or |force_normal| when dumped; the
+/// tangential force is |F - (F·n) n| or |force_tangential|.
+
+#include <crushprob/core/error.hpp>
+#include <crushprob/io/csv.hpp>
+#include <crushprob/io/detail/dump_snapshot.hpp>
+#include <crushprob/io/detail/fields.hpp>
+#include <crushprob/io/records.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace crushprob {
+namespace io {
+
+/// Where each quantity of a `compute pair/gran/local` sits (0-based offsets
+/// within the compute's values), computed from the keywords it was given.
+struct liggghts_layout {
+    std::optional<std::size_t> pos, vel, id, force, force_normal, force_tangential, torque,
+        history, contact_area, delta;
+    std::size_t values = 0;  ///< number of values per contact
+
+    /// The layout for the given keywords (any order, as on the compute's
+    /// command line; empty = the LIGGGHTS default set) and the number of
+    /// history values of the pair style. Throws invalid_parameter on an
+    /// unknown keyword.
+    static liggghts_layout from_keywords(const std::vector<std::string>& keywords,
+                                         std::size_t history_values = 3) {
+        bool want[11] = {};
+        static const char* const names[11] = {"pos",    "vel",     "id",          "force",
+                                              "force_normal", "force_tangential", "torque",
+                                              "history", "contactArea", "delta", "heatFlux"};
+        if (keywords.empty()) {
+            for (int k : {0, 1, 2, 3, 6, 7, 8}) want[k] = true;
+        }
+        for (const auto& keyword : keywords) {
+            bool known = false;
+            for (int k = 0; k < 11; ++k)
+                if (keyword == names[k]) want[k] = known = true;
+            if (!known)
+                throw invalid_parameter("crushprob: liggghts_layout: parameter 'keywords' "
+                                        "must be pair/gran/local keywords, got '" + keyword + "'");
+        }
+        const std::size_t sizes[11] = {6, 6, 3, 3, 3, 3, 3, history_values, 1, 1, 1};
+        std::optional<std::size_t>* slots[11] = {nullptr};
+        liggghts_layout out;
+        slots[0] = &out.pos;
+        slots[1] = &out.vel;
+        slots[2] = &out.id;
+        slots[3] = &out.force;
+        slots[4] = &out.force_normal;
+        slots[5] = &out.force_tangential;
+        slots[6] = &out.torque;
+        slots[7] = &out.history;
+        slots[8] = &out.contact_area;
+        slots[9] = &out.delta;
+        std::size_t offset = 0;
+        for (int k = 0; k < 11; ++k) {
+            if (!want[k]) continue;
+            if (slots[k]) *slots[k] = offset;
+            offset += sizes[k];
+        }
+        out.values = offset;
+        return out;
+    }
+};
+
+/// Reads contacts from a LIGGGHTS `dump local` of `compute pair/gran/local`,
+/// snapshot by snapshot. The compute must have been given `id` and either
+/// `force_normal` or both `pos` and `force`.
+class liggghts_local_reader {
+public:
+    /// \param path        the dump file
+    /// \param compute_id  the compute's ID (columns are `c_<compute_id>[k]`)
+    /// \param layout      the compute's keywords, see liggghts_layout
+    liggghts_local_reader(std::string path, std::string compute_id, liggghts_layout layout)
+        : dump_(std::move(path), "ENTRIES"), compute_id_(std::move(compute_id)), layout_(layout) {
+        if (!layout_.id || !(layout_.force_normal || (layout_.pos && layout_.force)))
+            throw invalid_parameter("crushprob: liggghts_local_reader: parameter 'layout' must "
+                                    "include id and either force_normal or pos and force");
+    }
+
+    /// Moves to the next snapshot; false at the end of the file.
+    bool next_snapshot() {
+        if (!dump_.next_snapshot()) return false;
+        column_.assign(layout_.values, 0);
+        names_.clear();
+        for (std::size_t k = 0; k < layout_.values; ++k) {
+            names_.push_back("c_" + compute_id_ + "[" + std::to_string(k + 1) + "]");
+            column_[k] = dump_.require_column(names_.back());
+        }
+        return true;
+    }
+
+    /// The next contact of the current snapshot; false at its end.
+    bool next(contact_record& out) {
+        std::string_view line;
+        if (!dump_.next_data_line(line)) return false;
+        out.i = id(*layout_.id);
+        out.j = id(*layout_.id + 1);
+        out.wall = false;
+        out.branch.reset();
+        out.overlap.reset();
+        out.tangential_force.reset();
+        if (layout_.pos) {
+            const vector3 first = vec(*layout_.pos), second = vec(*layout_.pos + 3);
+            out.branch = detail::minimum_image(first, second, dump_.box());
+        }
+        if (layout_.force_normal) {
+            out.normal_force = detail::norm(vec(*layout_.force_normal));
+        } else {
+            const vector3 force = vec(*layout_.force);
+            const double length = detail::norm(*out.branch);
+            if (!(length > 0))
+                dump_.source().fail(field(*layout_.pos).column,
+                                    "the two centres coincide: no contact normal");
+            const double along = detail::dot(force, *out.branch) / length;
+            out.normal_force = std::abs(along);
+            out.tangential_force =
+                std::sqrt(std::max(0.0, detail::dot(force, force) - along * along));
+        }
+        if (layout_.force_tangential) out.tangential_force = detail::norm(vec(*layout_.force_tangential));
+        if (layout_.delta) out.overlap = value(*layout_.delta);
+        return true;
+    }
+
+    /// Throws parse_error at the column of `which` in the line last read.
+    [[noreturn]] void fail_at(contact_field which, const std::string& what) const {
+        const std::size_t k = *layout_.id + (which == contact_field::j ? 1 : 0);
+        dump_.source().fail(field(k).column, what);
+    }
+
+    /// Timestep of the current snapshot.
+    std::int64_t timestep() const noexcept { return dump_.timestep(); }
+    /// Box of the current snapshot [m].
+    const box_bounds& box() const noexcept { return dump_.box(); }
+    /// The path being read.
+    const std::string& path() const noexcept { return dump_.source().path(); }
+
+private:
+    const std::string& name(std::size_t k) const { return names_[k]; }
+    const detail::field& field(std::size_t k) const { return dump_.fields()[column_[k]]; }
+    double value(std::size_t k) const { return detail::parse_double(dump_.source(), field(k), name(k)); }
+    particle_id id(std::size_t k) const { return detail::parse_id(dump_.source(), field(k), name(k)); }
+    vector3 vec(std::size_t k) const { return {value(k), value(k + 1), value(k + 2)}; }
+
+    detail::dump_snapshot_reader dump_;
+    std::string compute_id_;
+    liggghts_layout layout_;
+    std::vector<std::size_t> column_;
+    std::vector<std::string> names_;
+};
+
+}  // namespace io
+}  // namespace crushprob
+
+#endif

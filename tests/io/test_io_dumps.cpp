@@ -1,0 +1,166 @@
+// The LAMMPS and LIGGGHTS dump readers on the committed fixtures; expected
+// values worked out by hand from the fixture text (see the comments).
+#include "io_test_support.hpp"
+
+#include <crushprob/io/lammps.hpp>
+#include <crushprob/io/liggghts.hpp>
+#include <crushprob/io/reduce.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace crushprob::io;
+
+TEST(LammpsLocal, IteratesSnapshotsAndDropsNonTouchingPairs) {
+    lammps_local_reader reader(io_test::fixture("lammps_contacts.dump"));
+    contact_record c;
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.timestep(), 1000);
+    EXPECT_EQ(reader.announced_entries(), 3);
+    EXPECT_DOUBLE_EQ(reader.box().upper[2], 0.05);
+    EXPECT_FALSE(reader.box().periodic[0]);
+    ASSERT_TRUE(reader.next(c));  // entry 1 (force 0) is not a contact
+    EXPECT_EQ(c.i, 2);
+    EXPECT_EQ(c.j, 3);
+    EXPECT_DOUBLE_EQ(c.normal_force, 12.5);
+    EXPECT_DOUBLE_EQ(*c.tangential_force, 0.5);  // |(0.3, -0.4, 0)|
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_DOUBLE_EQ(c.normal_force, 8.0);
+    EXPECT_FALSE(reader.next(c));
+    EXPECT_EQ(reader.dropped_entries(), 1);
+
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.timestep(), 2000);
+    EXPECT_DOUBLE_EQ(reader.box().upper[2], 0.045);
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_DOUBLE_EQ(c.normal_force, 20.25);
+    EXPECT_DOUBLE_EQ(*c.tangential_force, 1.2);
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_DOUBLE_EQ(c.normal_force, -0.5);  // tensile (damping) entries are kept
+    EXPECT_FALSE(reader.next(c));
+    EXPECT_FALSE(reader.next_snapshot());
+}
+
+TEST(LammpsLocal, SkipsTheUnreadRestOfASnapshot) {
+    lammps_local_reader reader(io_test::fixture("lammps_contacts.dump"));
+    contact_record c;
+    ASSERT_TRUE(reader.next_snapshot());
+    ASSERT_TRUE(reader.next(c));
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.timestep(), 2000);
+}
+
+TEST(LammpsLocal, KeepsZeroForceEntriesWhenAskedAndTakesTheNormOfAForceVector) {
+    lammps_local_columns columns;
+    columns.normal_force.clear();
+    columns.force_vector = {"c_pair[2]", "c_pair[3]", "c_pair[4]"};
+    columns.tangential_vector = {"", "", ""};
+    columns.keep_zero_force_entries = true;
+    lammps_local_reader reader(io_test::fixture("lammps_contacts.dump"), columns);
+    contact_record c;
+    ASSERT_TRUE(reader.next_snapshot());
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_EQ(c.i, 1);
+    EXPECT_DOUBLE_EQ(c.normal_force, 0.0);
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_DOUBLE_EQ(c.normal_force, 0.5);
+    EXPECT_FALSE(c.tangential_force.has_value());
+}
+
+TEST(LammpsAtoms, ReadsRadiiPositionsAndWallContacts) {
+    lammps_atom_columns columns;
+    columns.walls.push_back({"bot", -1});
+    lammps_atom_reader reader(io_test::fixture("lammps_atoms.dump"), columns);
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.announced_atoms(), 3);
+    particle_record p;
+    ASSERT_TRUE(reader.next(p));
+    EXPECT_EQ(p.id, 1);
+    EXPECT_DOUBLE_EQ(p.radius, 0.0015);
+    EXPECT_DOUBLE_EQ(p.position[2], 0.0014);
+    ASSERT_EQ(reader.wall_contacts().size(), 1u);
+    const contact_record& w = reader.wall_contacts()[0];
+    // centre z 0.0014 above the point z 0: normal (0,0,1), force (0.3, 0, 4)
+    EXPECT_TRUE(w.wall);
+    EXPECT_EQ(w.i, 1);
+    EXPECT_EQ(w.j, -1);
+    EXPECT_DOUBLE_EQ(w.normal_force, 4.0);
+    EXPECT_NEAR(*w.tangential_force, 0.3, 1e-12);
+    EXPECT_DOUBLE_EQ((*w.branch)[2], -0.0014);
+    EXPECT_NEAR(*w.overlap, 1e-4, 1e-15);
+    ASSERT_TRUE(reader.next(p));
+    EXPECT_TRUE(reader.wall_contacts().empty());
+}
+
+TEST(LammpsDumps, ReduceASnapshotWithItsWallContacts) {
+    lammps_atom_columns columns;
+    columns.walls.push_back({"bot", -1});
+    lammps_atom_reader atoms(io_test::fixture("lammps_atoms.dump"), columns);
+    lammps_local_reader contacts(io_test::fixture("lammps_contacts.dump"));
+    ASSERT_TRUE(atoms.next_snapshot() && contacts.next_snapshot());
+    ASSERT_TRUE(atoms.next_snapshot() && contacts.next_snapshot());
+    ASSERT_EQ(atoms.timestep(), contacts.timestep());
+    particle_table table;
+    std::vector<contact_record> walls;
+    particle_record p;
+    while (atoms.next(p)) {
+        table.add(p);
+        walls.insert(walls.end(), atoms.wall_contacts().begin(), atoms.wall_contacts().end());
+    }
+    max_force_accumulator accumulator(table);
+    accumulator.add_all(contacts);
+    for (const auto& w : walls) accumulator.add(w);
+    const particle_forces& forces = accumulator.result();
+    // snapshot 2000: (1,2) 20.25 N, (2,3) -0.5 N, atom 3 on the wall at 9.5 N;
+    // the table order is the dump's: ids 3, 1, 2
+    ASSERT_EQ(forces.particles.size(), 3u);
+    EXPECT_EQ(forces.particles[0].id, 3);
+    EXPECT_DOUBLE_EQ(forces.particles[0].max_normal_force, 9.5);
+    EXPECT_EQ(forces.particles[0].contacts, 2u);
+    EXPECT_DOUBLE_EQ(forces.particles[1].max_normal_force, 20.25);
+    EXPECT_DOUBLE_EQ(forces.particles[2].max_normal_force, 20.25);
+    EXPECT_EQ(forces.particle_contacts, 2u);
+    EXPECT_EQ(forces.wall_contacts, 1u);
+}
+
+TEST(LiggghtsLayout, FollowsTheComputesFixedOrder) {
+    const auto chosen = liggghts_layout::from_keywords({"force", "id", "pos"});
+    EXPECT_EQ(*chosen.pos, 0u);
+    EXPECT_EQ(*chosen.id, 6u);
+    EXPECT_EQ(*chosen.force, 9u);
+    EXPECT_FALSE(chosen.torque.has_value());
+    EXPECT_EQ(chosen.values, 12u);
+    // default: pos(6) vel(6) id(3) force(3) torque(3) history(3) contactArea(1)
+    const auto defaults = liggghts_layout::from_keywords({});
+    EXPECT_EQ(*defaults.id, 12u);
+    EXPECT_EQ(*defaults.torque, 18u);
+    EXPECT_EQ(*defaults.contact_area, 24u);
+    EXPECT_EQ(defaults.values, 25u);
+    EXPECT_THROW(liggghts_layout::from_keywords({"forces"}), crushprob::invalid_parameter);
+}
+
+TEST(LiggghtsLocal, ProjectsTheContactForceOnTheMinimumImageNormal) {
+    liggghts_local_reader reader(io_test::fixture("liggghts_pos_id_force.dump"), "cpgl",
+                                 liggghts_layout::from_keywords({"pos", "id", "force"}));
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.timestep(), 500);
+    EXPECT_TRUE(reader.box().periodic[0]);
+    contact_record c;
+    ASSERT_TRUE(reader.next(c));
+    // branch (3, 4, 0) mm, n = (0.6, 0.8, 0), F = (6, 8, 5): F.n = 10, |F - 10 n| = 5
+    EXPECT_EQ(c.i, 1);
+    EXPECT_EQ(c.j, 2);
+    EXPECT_NEAR(c.normal_force, 10.0, 1e-12);
+    EXPECT_NEAR(*c.tangential_force, 5.0, 1e-12);
+    ASSERT_TRUE(reader.next(c));
+    // x 0.5 mm and 9.5 mm in a periodic 10 mm box: branch -1 mm along x;
+    // F = (-2, 0, 1): normal 2, tangential 1
+    EXPECT_EQ(c.i, 3);
+    EXPECT_NEAR((*c.branch)[0], -0.001, 1e-15);
+    EXPECT_NEAR(c.normal_force, 2.0, 1e-12);
+    EXPECT_NEAR(*c.tangential_force, 1.0, 1e-12);
+    EXPECT_FALSE(reader.next(c));
+    EXPECT_FALSE(reader.next_snapshot());
+}
