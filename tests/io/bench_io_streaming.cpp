@@ -7,17 +7,26 @@
 // them and reducing them to per-particle maxima. The particle table (built
 // before timing) has one particle per three contacts (coordination 6).
 // The files are removed at exit.
+//
+// Contact order: as LAMMPS writes a dump local, grouped by the owning atom,
+// each paired with spatial neighbours; ids follow creation order on a
+// 150^3 lattice, so a neighbour's id differs by about 1, 150 or 22500 (with
+// some jitter). The `shuffled_table` variant adds the particles to the table
+// in random order, so that every update of a maximum lands at a random place
+// in memory: the cost of ids that carry no spatial order at all.
 #include <crushprob/io/csv.hpp>
 #include <crushprob/io/lammps.hpp>
 #include <crushprob/io/reduce.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -25,7 +34,7 @@ namespace fs = std::filesystem;
 using namespace crushprob::io;
 
 constexpr std::size_t contact_count = 10'000'000;
-constexpr std::size_t particle_count = contact_count / 3;
+constexpr std::size_t particle_count = (contact_count + 2) / 3;
 
 fs::path work_dir() { return fs::temp_directory_path() / "crushprob_bench_io"; }
 
@@ -63,12 +72,14 @@ const generated_files& files() {
         std::fputs("i,j,normal_force_N,tangential_force_N,overlap_m,branch_x_m,branch_y_m,branch_z_m,wall\n",
                    csv);
         std::mt19937_64 random(42);
-        std::uniform_int_distribution<std::size_t> pick(1, particle_count);
+        std::uniform_int_distribution<std::size_t> jitter(0, 3);
+        const std::size_t neighbour_offset[3] = {1, 150, 22500};
         std::exponential_distribution<double> force(1.0 / 40.0);
         std::normal_distribution<double> unit(0.0, 1.0);
         std::string a, b;
         for (std::size_t k = 0; k < contact_count; ++k) {
-            const std::size_t i = pick(random), j = pick(random);
+            const std::size_t i = k / 3 + 1;
+            const std::size_t j = (i - 1 + neighbour_offset[k % 3] + jitter(random)) % particle_count + 1;
             const double n = force(random);
             a.clear();
             b.clear();
@@ -103,19 +114,29 @@ const generated_files& files() {
     return made;
 }
 
-const particle_table& table() {
-    static const particle_table made = [] {
-        particle_table t;
-        particle_record p;
-        p.radius = 0.0015;
-        for (std::size_t k = 1; k <= particle_count; ++k) {
-            p.id = particle_id(k);
-            t.add(p);
-        }
-        t.find(1);  // builds the direct lookup before timing
-        return t;
-    }();
-    return made;
+particle_table make_table(bool shuffled) {
+    std::vector<particle_id> ids(particle_count);
+    for (std::size_t k = 0; k < particle_count; ++k) ids[k] = particle_id(k + 1);
+    if (shuffled) {
+        std::mt19937_64 random(7);
+        std::shuffle(ids.begin(), ids.end(), random);
+    }
+    particle_table t;
+    particle_record p;
+    p.radius = 0.0015;
+    for (particle_id id : ids) {
+        p.id = id;
+        t.add(p);
+    }
+    t.find(1);  // builds the direct lookup before timing
+    return t;
+}
+
+const particle_table& table(bool shuffled) {
+    static const particle_table ordered = make_table(false);
+    if (!shuffled) return ordered;
+    static const particle_table random_order = make_table(true);
+    return random_order;
 }
 
 void report(benchmark::State& state, std::uintmax_t bytes, const particle_forces& forces) {
@@ -126,10 +147,12 @@ void report(benchmark::State& state, std::uintmax_t bytes, const particle_forces
 
 void lammps_dump_read_and_reduce(benchmark::State& state) {
     const auto& f = files();
-    const auto& t = table();
+    const auto& t = table(state.range(0) != 0);
+    lammps_local_columns columns;
+    if (state.range(1) == 0) columns.tangential_vector = {"", "", ""};
     particle_forces forces;
     for (auto _ : state) {
-        lammps_local_reader reader(f.dump);
+        lammps_local_reader reader(f.dump, columns);
         reader.next_snapshot();
         forces = reduce_max_forces(reader, t);
         benchmark::DoNotOptimize(forces.particles.data());
@@ -139,7 +162,7 @@ void lammps_dump_read_and_reduce(benchmark::State& state) {
 
 void kernel_csv_read_and_reduce(benchmark::State& state) {
     const auto& f = files();
-    const auto& t = table();
+    const auto& t = table(false);
     particle_forces forces;
     for (auto _ : state) {
         contact_csv_reader reader(f.csv, {state.range(0) != 0});
@@ -151,7 +174,12 @@ void kernel_csv_read_and_reduce(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(lammps_dump_read_and_reduce)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(lammps_dump_read_and_reduce)
+    ->ArgNames({"shuffled_table", "tangential"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(kernel_csv_read_and_reduce)->Arg(0)->Arg(1)->ArgName("all_columns")->Unit(benchmark::kMillisecond)->Iterations(3);
 
 int main(int argc, char** argv) {

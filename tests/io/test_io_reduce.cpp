@@ -95,7 +95,7 @@ TEST(Reduce, AWiderMarginAlongAnotherAxisAndRattlers) {
     c.j = 11;
     c.normal_force = 6.0;
     accumulator.add(c);
-    particle_forces forces = accumulator.take();
+    particle_forces forces = accumulator.result();
     // every centre is at x = 10 mm; walls at 0 and 20 mm with a 9 mm margin keep all
     EXPECT_EQ(apply_active_region(forces, active_region(0, 0.0, 0.020, 0.009)), 3u);
     EXPECT_DOUBLE_EQ(mean_max_force(forces), 4.0);  // (6 + 6 + 0)/3

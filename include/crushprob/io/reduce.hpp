@@ -54,7 +54,7 @@ public:
         if (!dense_ready_) build_dense();
         if (use_dense_) {
             if (id < min_id_ || id > max_id_) return std::nullopt;
-            const std::int64_t k = dense_[std::size_t(id - min_id_)];
+            const std::int32_t k = dense_[std::size_t(id - min_id_)];
             if (k < 0) return std::nullopt;
             return std::size_t(k);
         }
@@ -81,12 +81,13 @@ private:
         const std::size_t n = particles_.size();
         // A direct table pays off (and stays proportional to the particles)
         // when the id range is at most a few times the particle count.
-        use_dense_ = n > 0 && double(max_id_) - double(min_id_) < 4.0 * double(n) + 1024.0;
+        use_dense_ = n > 0 && n < std::size_t(std::numeric_limits<std::int32_t>::max()) &&
+                     double(max_id_) - double(min_id_) < 4.0 * double(n) + 1024.0;
         dense_.clear();
         if (use_dense_) {
             dense_.assign(std::size_t(max_id_ - min_id_) + 1, -1);
             for (std::size_t k = 0; k < n; ++k)
-                dense_[std::size_t(particles_[k].id - min_id_)] = std::int64_t(k);
+                dense_[std::size_t(particles_[k].id - min_id_)] = std::int32_t(k);
         }
         dense_ready_ = true;
     }
@@ -95,7 +96,7 @@ private:
     std::unordered_map<particle_id, std::size_t> index_;
     particle_id min_id_ = std::numeric_limits<particle_id>::max();
     particle_id max_id_ = std::numeric_limits<particle_id>::min();
-    mutable std::vector<std::int64_t> dense_;
+    mutable std::vector<std::int32_t> dense_;
     mutable bool use_dense_ = false;
     mutable bool dense_ready_ = false;
 };
@@ -134,11 +135,8 @@ struct particle_forces {
 class max_force_accumulator {
 public:
     /// Starts from the particles of `table` with no contact.
-    explicit max_force_accumulator(const particle_table& table) : table_(table) {
-        result_.particles.reserve(table.size());
-        for (const auto& p : table.particles())
-            result_.particles.push_back(particle_summary{p.id, p.radius, p.position, 0, 0, true});
-    }
+    explicit max_force_accumulator(const particle_table& table)
+        : table_(table), max_force_(table.size(), 0.0), contacts_(table.size(), 0) {}
 
     /// Consumes every contact `source` still has (for a dump: the rest of the
     /// current snapshot). An id absent from the table fails at its column.
@@ -150,14 +148,14 @@ public:
             if (!a) source.fail_at(contact_field::i, unknown(c.i));
             if (c.wall) {
                 add_one(*a, c.normal_force);
-                ++result_.wall_contacts;
+                ++wall_contacts_;
                 continue;
             }
             const auto b = table_.find(c.j);
             if (!b) source.fail_at(contact_field::j, unknown(c.j));
             add_one(*a, c.normal_force);
             add_one(*b, c.normal_force);
-            ++result_.particle_contacts;
+            ++particle_contacts_;
         }
     }
 
@@ -168,33 +166,47 @@ public:
         if (!a) throw invalid_parameter("crushprob: max_force_accumulator: " + unknown(c.i));
         if (c.wall) {
             add_one(*a, c.normal_force);
-            ++result_.wall_contacts;
+            ++wall_contacts_;
             return;
         }
         const auto b = table_.find(c.j);
         if (!b) throw invalid_parameter("crushprob: max_force_accumulator: " + unknown(c.j));
         add_one(*a, c.normal_force);
         add_one(*b, c.normal_force);
-        ++result_.particle_contacts;
+        ++particle_contacts_;
     }
 
-    /// The summary so far.
-    const particle_forces& result() const noexcept { return result_; }
-    /// Moves the summary out.
-    particle_forces take() { return std::move(result_); }
+    /// The per-particle summary of the contacts added so far.
+    particle_forces result() const {
+        particle_forces out;
+        out.particle_contacts = particle_contacts_;
+        out.wall_contacts = wall_contacts_;
+        out.particles.reserve(table_.size());
+        const auto& particles = table_.particles();
+        for (std::size_t k = 0; k < particles.size(); ++k)
+            out.particles.push_back(particle_summary{particles[k].id, particles[k].radius,
+                                                     particles[k].position, max_force_[k],
+                                                     contacts_[k], true});
+        return out;
+    }
 
 private:
     static std::string unknown(particle_id id) {
         return "particle id " + std::to_string(id) + " is not in the particle table";
     }
     void add_one(std::size_t k, double force) {
-        auto& p = result_.particles[k];
-        p.max_normal_force = std::max(p.max_normal_force, force);
-        ++p.contacts;
+        max_force_[k] = std::max(max_force_[k], force);
+        ++contacts_[k];
     }
 
+    // Two slim arrays rather than a vector of summaries: contacts arrive in
+    // no particular id order, so the per-contact updates hit memory at
+    // random and the working set must stay small enough for the cache.
     const particle_table& table_;
-    particle_forces result_;
+    std::vector<double> max_force_;
+    std::vector<std::uint32_t> contacts_;
+    std::size_t particle_contacts_ = 0;
+    std::size_t wall_contacts_ = 0;
 };
 
 /// The reduction in one call: the maximum force of every particle of
@@ -203,7 +215,7 @@ template <class ContactSource>
 particle_forces reduce_max_forces(ContactSource& source, const particle_table& table) {
     max_force_accumulator accumulator(table);
     accumulator.add_all(source);
-    return accumulator.take();
+    return accumulator.result();
 }
 
 /// The paper's active region: particles whose centre lies farther than

@@ -50,14 +50,17 @@ inline void split_csv(std::string_view line, std::vector<field>& out) {
 /// Splits a line on runs of spaces and tabs (the layout of LAMMPS dumps).
 inline void split_whitespace(std::string_view line, std::vector<field>& out) {
     out.clear();
-    std::size_t k = 0;
-    const std::size_t n = line.size();
-    while (k < n) {
-        while (k < n && is_blank(line[k])) ++k;
-        if (k == n) break;
-        const std::size_t start = k;
-        while (k < n && !is_blank(line[k])) ++k;
-        out.push_back(field{line.substr(start, k - start), start + 1});
+    const char* const begin = line.data();
+    const char* const end = begin + line.size();
+    const char* p = begin;
+    // Raw pointers rather than substr(): this loop sees every byte of a dump.
+    while (p != end) {
+        while (p != end && is_blank(*p)) ++p;
+        if (p == end) break;
+        const char* start = p;
+        while (p != end && !is_blank(*p)) ++p;
+        out.push_back(field{std::string_view(start, std::size_t(p - start)),
+                            std::size_t(start - begin) + 1});
     }
 }
 
