@@ -13,3 +13,15 @@ if(CRUSHPROB_BUILD_BENCHMARKS)
   add_executable(bench_io_streaming bench_io_streaming.cpp)
   target_link_libraries(bench_io_streaming PRIVATE crushprob::crushprob crushprob_warnings benchmark::benchmark)
 endif()
+
+# The LAMMPS deck of examples/lammps/, run and read back. One process runs the
+# deck once, so the test is registered as a whole; it reports SKIPPED (with
+# the reason) when no lmp was found.
+find_program(CRUSHPROB_LMP lmp)
+add_executable(test_lammps_deck test_lammps_deck.cpp)
+target_link_libraries(test_lammps_deck PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest_main)
+target_compile_definitions(test_lammps_deck PRIVATE
+  CRUSHPROB_LMP_EXECUTABLE="${CRUSHPROB_LMP}"
+  CRUSHPROB_LAMMPS_DECK="${PROJECT_SOURCE_DIR}/examples/lammps/in.compress")
+add_test(NAME lammps_deck COMMAND test_lammps_deck)
+set_tests_properties(lammps_deck PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
