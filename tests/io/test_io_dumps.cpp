@@ -26,6 +26,7 @@ TEST(LammpsLocal, IteratesSnapshotsAndDropsNonTouchingPairs) {
     EXPECT_EQ(c.j, 3);
     EXPECT_DOUBLE_EQ(c.normal_force, 12.5);
     EXPECT_DOUBLE_EQ(*c.tangential_force, 0.5);  // |(0.3, -0.4, 0)|
+    EXPECT_DOUBLE_EQ((*c.tangential_on_i)[1], -0.4);
     ASSERT_TRUE(reader.next(c));
     EXPECT_DOUBLE_EQ(c.normal_force, 8.0);
     EXPECT_FALSE(reader.next(c));
@@ -88,6 +89,8 @@ TEST(LammpsAtoms, ReadsRadiiPositionsAndWallContacts) {
     EXPECT_EQ(w.j, -1);
     EXPECT_DOUBLE_EQ(w.normal_force, 4.0);
     EXPECT_NEAR(*w.tangential_force, 0.3, 1e-12);
+    EXPECT_NEAR((*w.tangential_on_i)[0], 0.3, 1e-12);
+    EXPECT_NEAR((*w.tangential_on_i)[2], 0.0, 1e-12);
     EXPECT_DOUBLE_EQ((*w.branch)[2], -0.0014);
     EXPECT_NEAR(*w.overlap, 1e-4, 1e-15);
     ASSERT_TRUE(reader.next(p));

@@ -140,3 +140,18 @@ TEST(Stress, LoveWeberSumsTheNormalPartOverBranchVectors) {
     EXPECT_NEAR(s[0][0], 0.0, 1e-12);
     EXPECT_NEAR(sum.branch_length_sum(), 0.003, 1e-15);
 }
+
+TEST(Stress, TheTangentialForceOnIEntersWithTheOppositeSign) {
+    // l = (0, 0, 2 mm) from i to j; tangential force on i (1, 0, 0) N, so
+    // i pushes j with (-1, 0, 0) N: sigma_xz V = -1 N * 2 mm, sigma_zz V = N * 2 mm
+    contact_record c;
+    c.normal_force = 10.0;
+    c.branch = vector3{0.0, 0.0, 0.002};
+    c.tangential_on_i = vector3{1.0, 0.0, 0.0};
+    love_weber_stress sum;
+    sum.add(c);
+    EXPECT_NEAR(sum.moment()[0][2], -0.002, 1e-15);
+    EXPECT_NEAR(sum.moment()[2][0], 0.0, 1e-15);
+    EXPECT_NEAR(sum.moment()[2][2], 0.02, 1e-15);
+    EXPECT_THROW(sum.stress(0.0), crushprob::invalid_parameter);
+}

@@ -107,8 +107,10 @@ TEST(LammpsDeck, CompressionDumpsAgreeWithContactLawAndWallStress) {
         // The wall stress the dump's wall contacts carry equals LAMMPS's own.
         const double area = row->lx * row->ly;
         double top_force = 0, bottom_force = 0;
-        for (const auto& w : all) (w.j == -3 ? top_force : w.j == -4 ? bottom_force : top_force) +=
-            (w.j == -3 || w.j == -4) ? w.normal_force : 0.0;
+        for (const auto& w : all) {
+            if (w.j == -3) top_force += w.normal_force;
+            if (w.j == -4) bottom_force += w.normal_force;
+        }
         EXPECT_NEAR(top_force / area, row->sigma_top, 1e-6 * row->sigma_top);
         EXPECT_NEAR(bottom_force / area, row->sigma_bot, 1e-6 * row->sigma_bot);
 
@@ -143,7 +145,9 @@ TEST(LammpsDeck, CompressionDumpsAgreeWithContactLawAndWallStress) {
             EXPECT_DOUBLE_EQ(s.max_normal_force, it == expected.end() ? 0.0 : it->second) << "id " << s.id;
         }
 
-        // Love–Weber: the axial stress of the contacts against the walls'.
+        // Love–Weber: the axial stress of the contacts (normal and tangential
+        // forces) against the walls'. The sample is quasi-static (kinetic
+        // energy ~1e-5 J), so the two agree to well within 1 %.
         love_weber_stress sum;
         double lever = 0;  // sum of l_z^2/|l|: sigma_zz V = <N> * lever for a uniform N
         for (const auto& k : all) {
@@ -157,9 +161,12 @@ TEST(LammpsDeck, CompressionDumpsAgreeWithContactLawAndWallStress) {
         std::cout << "step " << atoms.timestep() << ": sigma_walls " << sigma_walls
                   << " Pa, Love-Weber " << sigma_contacts << " Pa, contacts " << pair_count
                   << ", off-law " << off_law << "\n";
-        EXPECT_NEAR(sigma_contacts, sigma_walls, 0.05 * sigma_walls);
+        EXPECT_NEAR(sigma_contacts, sigma_walls, 0.01 * sigma_walls);
 
-        // F̄ against the mean normal force that carries sigma_zz.
+        // F̄ against the mean normal force that would carry sigma_zz through
+        // Love–Weber (sigma_zz V = <N> sum l_z^2/|l|): a particle's maximum is
+        // at least the mean of its contacts, and the paper's distributions put
+        // F̄ well below three times it.
         const active_region region = active_region::from_extent(table, 2);
         const std::size_t active = apply_active_region(forces, region);
         EXPECT_GT(active, 200u);

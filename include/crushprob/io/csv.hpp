@@ -93,6 +93,7 @@ public:
         out.normal_force = detail::parse_double(source_, fields_[normal_], "normal_force_N");
         out.wall = wall_ && detail::parse_flag(source_, fields_[*wall_], "wall");
         out.tangential_force.reset();
+        out.tangential_on_i.reset();
         out.overlap.reset();
         out.branch.reset();
         if (!options_.read_optional_fields) return true;

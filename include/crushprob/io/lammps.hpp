@@ -112,11 +112,14 @@ public:
             out.branch.reset();
             out.overlap.reset();
             out.tangential_force.reset();
+            out.tangential_on_i.reset();
             if (has_tangential_) {
                 vector3 t{};
                 for (int a = 0; a < 3; ++a)
                     t[a] = detail::parse_double(src, f[tangential_[a]], names_.tangential_vector[a]);
                 out.tangential_force = detail::norm(t);
+                // gran styles add p1..p3 to the force on the first atom
+                out.tangential_on_i = t;
             }
             return true;
         }
@@ -234,8 +237,11 @@ public:
             // The wall pushes the atom away from the contact point: the normal
             // force is the projection on the unit vector from the point to the centre.
             c.normal_force = length > 0 ? -detail::dot(force, branch) / length : detail::norm(force);
-            c.tangential_force = std::sqrt(std::max(0.0, detail::dot(force, force) -
-                                                             c.normal_force * c.normal_force));
+            vector3 tangential = force;
+            if (length > 0)
+                for (int a = 0; a < 3; ++a) tangential[a] += c.normal_force * branch[a] / length;
+            c.tangential_force = detail::norm(tangential);
+            c.tangential_on_i = tangential;
             c.branch = branch;
             c.overlap = out.radius - length;
             wall_contacts_.push_back(c);

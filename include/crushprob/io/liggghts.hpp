@@ -123,6 +123,7 @@ public:
         out.branch.reset();
         out.overlap.reset();
         out.tangential_force.reset();
+        out.tangential_on_i.reset();
         if (layout_.pos) {
             const vector3 first = vec(*layout_.pos), second = vec(*layout_.pos + 3);
             out.branch = detail::minimum_image(first, second, dump_.box());

@@ -28,6 +28,8 @@ struct contact_record {
     particle_id j = 0;       ///< second particle, or the wall id when `wall` is true
     double normal_force = 0; ///< normal force magnitude [N]
     std::optional<double> tangential_force;  ///< tangential force magnitude [N]
+    /// tangential force acting on particle i [N], when the source has the vector
+    std::optional<vector3> tangential_on_i;
     std::optional<vector3> branch;           ///< branch vector from i to j (or to the wall contact point) [m]
     std::optional<double> overlap;           ///< overlap of the two surfaces [m]
     bool wall = false;       ///< true when j names a wall, not a particle

@@ -6,12 +6,13 @@
 ///
 ///     σ_ab = (1/V) Σ_c F^c_a l^c_b ,
 ///
-/// with F^c the contact force and l^c the branch vector (centre to centre, or
-/// centre to the wall contact point for a wall contact). The readers carry
-/// the normal force and the tangential magnitude only, so this sums the
-/// normal part F^c = N^c l^c/|l^c|: exact for frictionless contacts; with
-/// friction the tangential forces add a (usually small) part that is left out.
-/// Used to check a dump against the boundary stress and to relate F̄ to σ.
+/// with l^c the branch vector from particle i to particle j (or to the wall
+/// contact point) and F^c the force that i exerts on the other body:
+/// N^c l^c/|l^c| plus, when the record carries it (LAMMPS dumps do), minus
+/// the tangential force on i. Records with the normal force only (the CSV
+/// tables, LIGGGHTS without force vectors) give the normal part alone, which
+/// is exact for frictionless contacts and a few per cent low with friction.
+/// Compressive stress is positive.
 
 #include <crushprob/core/error.hpp>
 #include <crushprob/io/detail/fields.hpp>
@@ -44,7 +45,7 @@ inline void attach_branch(contact_record& contact, const particle_table& table,
                                            table.particles()[*b].position, box);
 }
 
-/// Sums Σ N l_a l_b / |l| over contacts; stress() divides by a volume.
+/// Sums Σ F_a l_b over contacts; stress() divides by a volume.
 class love_weber_stress {
 public:
     /// Adds one contact, which must carry its branch vector [m].
@@ -56,6 +57,11 @@ public:
         if (!(length > 0)) return;  // coincident centres carry no direction
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) moment_[a][b] += contact.normal_force * l[a] * l[b] / length;
+        if (contact.tangential_on_i) {
+            const vector3& t = *contact.tangential_on_i;
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) moment_[a][b] -= t[a] * l[b];
+        }
         branch_length_sum_ += length;
         ++count_;
     }
@@ -69,7 +75,7 @@ public:
         return s;
     }
 
-    /// Σ N l_a l_b / |l| [N m].
+    /// Σ F_a l_b [N m].
     const std::array<std::array<double, 3>, 3>& moment() const noexcept { return moment_; }
     /// Σ |l| over the contacts added [m].
     double branch_length_sum() const noexcept { return branch_length_sum_; }
