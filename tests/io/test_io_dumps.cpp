@@ -167,3 +167,44 @@ TEST(LiggghtsLocal, ProjectsTheContactForceOnTheMinimumImageNormal) {
     EXPECT_FALSE(reader.next(c));
     EXPECT_FALSE(reader.next_snapshot());
 }
+
+TEST(LiggghtsLocal, ReadsARealLiggghts38Dump) {
+    // tests/io/data/liggghts_real.in: spheres of radius 1 mm, 4 at (0.5, 6.2, 5) mm,
+    // 1 at (2, 5, 5), 2 at (3.7, 5, 5), 3 at (9.2, 5, 5), x periodic with length 10 mm.
+    liggghts_local_reader reader(io_test::fixture("liggghts_real_pos_id_force.dump"), "cpgl",
+                                 liggghts_layout::from_keywords({"pos", "id", "force"}));
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.timestep(), 0);
+    EXPECT_TRUE(reader.box().periodic[0]);
+    EXPECT_FALSE(reader.box().periodic[1]);
+    contact_record c;
+    ASSERT_TRUE(reader.next(c));
+    // 4-3 across the periodic face: branch (9.2 - 0.5 - 10, 5 - 6.2, 0) mm;
+    // F = (0.0470133986, 0.04339698332, 0) N:
+    // F.l/|l| = (-0.0470133986*1.3 - 0.04339698332*1.2)/sqrt(1.3^2 + 1.2^2) = -0.0639804 N
+    EXPECT_EQ(c.i, 4);
+    EXPECT_EQ(c.j, 3);
+    EXPECT_NEAR((*c.branch)[0], -0.0013, 1e-12);
+    EXPECT_NEAR((*c.branch)[1], -0.0012, 1e-12);
+    EXPECT_NEAR(c.normal_force, 0.0639804, 1e-6);
+    EXPECT_LT(*c.tangential_force, 1e-6);  // at rest: the force is along the line of centres
+    ASSERT_TRUE(reader.next(c));
+    // 4-1: branch (1.5, -1.2, 0) mm, F = (-0.01711307423, 0.01369045938, 0) N:
+    // |F.l|/|l| = (0.01711307423*1.5 + 0.01369045938*1.2)/sqrt(1.5^2 + 1.2^2) = 0.0219156 N
+    EXPECT_EQ(c.i, 4);
+    EXPECT_EQ(c.j, 1);
+    EXPECT_NEAR(c.normal_force, 0.0219156, 1e-6);
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_EQ(c.i, 1);
+    EXPECT_EQ(c.j, 2);
+    EXPECT_NEAR((*c.branch)[0], 0.0017, 1e-12);
+    EXPECT_NEAR(c.normal_force, 0.08315711492, 1e-12);
+    EXPECT_FALSE(reader.next(c));
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.timestep(), 1);
+    ASSERT_TRUE(reader.next(c) && reader.next(c) && reader.next(c));
+    // a tangential force of 3.57e-6 N has built up between 1 and 2
+    EXPECT_NEAR(*c.tangential_force, 3.567631784e-06, 1e-9);
+    EXPECT_NEAR((*c.tangential_on_i)[1], 3.567631784e-06, 1e-9);
+    EXPECT_FALSE(reader.next_snapshot());
+}

@@ -16,8 +16,11 @@
 /// keywords to know which is which: liggghts_layout does that arithmetic.
 ///
 /// The normal force is |F·n| with n the unit vector between the centres
-/// (minimum image across periodic faces), or |force_normal| when dumped; the
-/// tangential force is |F - (F·n) n| or |force_tangential|.
+/// (minimum image across periodic faces: positions are dumped remapped into
+/// the box), or |force_normal| when dumped; the tangential force is
+/// |F - (F·n) n| or |force_tangential|. `force` is the force on the first
+/// particle, as in LAMMPS, so F - (F·n) n is also kept as the tangential
+/// vector on i (contact_record::tangential_on_i) for the Love–Weber stress.
 
 #include <crushprob/core/error.hpp>
 #include <crushprob/io/csv.hpp>
@@ -136,10 +139,15 @@ public:
             if (!(length > 0))
                 dump_.source().fail(field(*layout_.pos).column,
                                     "the two centres coincide: no contact normal");
+            // `force` acts on the first particle (checked on a LIGGGHTS 3.8
+            // dump: it points from the second centre to the first), so its
+            // projection on the branch from first to second is -N.
             const double along = detail::dot(force, *out.branch) / length;
             out.normal_force = std::abs(along);
-            out.tangential_force =
-                std::sqrt(std::max(0.0, detail::dot(force, force) - along * along));
+            vector3 tangential = force;
+            for (int a = 0; a < 3; ++a) tangential[a] -= along * (*out.branch)[a] / length;
+            out.tangential_force = detail::norm(tangential);
+            out.tangential_on_i = tangential;
         }
         if (layout_.force_tangential) out.tangential_force = detail::norm(vec(*layout_.force_tangential));
         if (layout_.delta) out.overlap = value(*layout_.delta);
