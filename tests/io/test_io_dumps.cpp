@@ -44,6 +44,13 @@ TEST(LammpsLocal, IteratesSnapshotsAndDropsNonTouchingPairs) {
     EXPECT_FALSE(reader.next_snapshot());
 }
 
+TEST(LammpsLocal, RefusesColumnsWithoutAnyForce) {
+    lammps_local_columns columns;
+    columns.normal_force.clear();
+    EXPECT_THROW(lammps_local_reader(io_test::fixture("lammps_contacts.dump"), columns),
+                 crushprob::invalid_parameter);
+}
+
 TEST(LammpsLocal, SkipsTheUnreadRestOfASnapshot) {
     lammps_local_reader reader(io_test::fixture("lammps_contacts.dump"));
     contact_record c;

@@ -98,9 +98,11 @@ TEST(Malformed, IncompleteBranchColumns) {
         "lacks required column 'branch_y_m'");
 }
 
-TEST(Malformed, WallFlagOtherThanZeroOrOne) {
-    expect_parse_error([] { read_contacts("flag.csv", "i,j,normal_force_N,wall\n1,2,3,2\n"); }, 2, 7,
-                       "field 'wall': '2' is not a 0/1 flag");
+TEST(Malformed, NegativeOrFractionalWallNumber) {
+    expect_parse_error([] { read_contacts("wallneg.csv", "i,j,normal_force_N,wall\n1,2,3,-2\n"); }, 2,
+                       7, "field 'wall' must be 0 or a positive wall number");
+    expect_parse_error([] { read_contacts("wallfrac.csv", "i,j,normal_force_N,wall\n1,2,3,0.5\n"); },
+                       2, 7, "field 'wall': '0.5' is not an integer id");
 }
 
 TEST(Malformed, EmptyLineInTheMiddle) {

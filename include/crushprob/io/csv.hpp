@@ -57,8 +57,13 @@ struct contact_csv_options {
 /// The first line is the header. Required columns: `i`, `j`,
 /// `normal_force_N` [N]. Optional: `tangential_force_N` [N], `overlap_m` [m],
 /// `branch_x_m`, `branch_y_m`, `branch_z_m` [m] (all three or none), and
-/// `wall` (0/1; when 1, `j` is the id of the wall). Other columns are allowed
-/// and ignored. Every data line must have as many fields as the header.
+/// `wall`: 0 for a particle–particle contact, a positive integer for a
+/// particle–wall contact. The bundled kernel writes the wall's number there
+/// (1..6 for x_min, x_max, y_min, y_max, z_min, z_max) and j = -1; a table
+/// that uses a 0/1 flag instead puts the wall's id in j. The record's `j` is
+/// the wall's id either way: j when it is non-negative, else the wall column.
+/// Other columns are allowed and ignored. Every data line must have as many
+/// fields as the header.
 class contact_csv_reader {
 public:
     /// Opens `path` and reads its header; throws parse_error when the header
@@ -91,7 +96,16 @@ public:
         out.i = detail::parse_id(source_, fields_[i_], "i");
         out.j = detail::parse_id(source_, fields_[j_], "j");
         out.normal_force = detail::parse_double(source_, fields_[normal_], "normal_force_N");
-        out.wall = wall_ && detail::parse_flag(source_, fields_[*wall_], "wall");
+        out.wall = false;
+        if (wall_) {
+            const auto& f = fields_[*wall_];
+            const particle_id wall = detail::parse_id(source_, f, "wall");
+            if (wall < 0) source_.fail(f.column, "field 'wall' must be 0 or a positive wall number");
+            out.wall = wall > 0;
+            // The kernel writes j = -1 and the wall's number (1..6) in this
+            // column; tables with a 0/1 flag carry the wall's id in j.
+            if (out.wall && out.j < 0) out.j = wall;
+        }
         out.tangential_force.reset();
         out.tangential_on_i.reset();
         out.overlap.reset();

@@ -21,6 +21,7 @@
 /// neighbour cutoff but not touching are listed with zero force; they are
 /// not contacts and the reader drops them (counted, see dropped_entries()).
 
+#include <crushprob/core/error.hpp>
 #include <crushprob/io/csv.hpp>
 #include <crushprob/io/detail/dump_snapshot.hpp>
 #include <crushprob/io/detail/fields.hpp>
@@ -59,13 +60,14 @@ struct lammps_local_columns {
 /// Reads contacts from a LAMMPS `dump local` file, snapshot by snapshot.
 class lammps_local_reader {
 public:
-    /// Opens `path`; the columns are resolved at each snapshot header.
+    /// Opens `path`; the columns are resolved at each snapshot header. Throws
+    /// invalid_parameter when `columns` names neither a normal force nor a
+    /// force vector.
     explicit lammps_local_reader(std::string path, lammps_local_columns columns = {})
         : dump_(std::move(path), "ENTRIES"), names_(std::move(columns)) {
         if (names_.normal_force.empty() && names_.force_vector[0].empty())
-            throw parse_error(source_location{dump_.source().path(), 0, 0},
-                              "lammps_local_columns names neither a normal force nor a force "
-                              "vector");
+            throw invalid_parameter("crushprob: lammps_local_reader: parameter 'columns' must name "
+                                    "a normal force or a force vector, got neither");
     }
 
     /// Moves to the next snapshot; false at the end of the file.

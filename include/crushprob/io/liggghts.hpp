@@ -40,9 +40,17 @@ namespace io {
 /// Where each quantity of a `compute pair/gran/local` sits (0-based offsets
 /// within the compute's values), computed from the keywords it was given.
 struct liggghts_layout {
-    std::optional<std::size_t> pos, vel, id, force, force_normal, force_tangential, torque,
-        history, contact_area, delta;
-    std::size_t values = 0;  ///< number of values per contact
+    std::optional<std::size_t> pos;               ///< both centres (6 values) [m]
+    std::optional<std::size_t> vel;               ///< both velocities (6) [m/s]
+    std::optional<std::size_t> id;                ///< both ids and a periodic-image flag (3)
+    std::optional<std::size_t> force;             ///< contact force on the first particle (3) [N]
+    std::optional<std::size_t> force_normal;      ///< its normal part (3) [N]
+    std::optional<std::size_t> force_tangential;  ///< its tangential part (3) [N]
+    std::optional<std::size_t> torque;            ///< torque / diameter (3) [N]
+    std::optional<std::size_t> history;           ///< pair style history values
+    std::optional<std::size_t> contact_area;      ///< contact area (1) [m^2]
+    std::optional<std::size_t> delta;             ///< overlap (1) [m]
+    std::size_t values = 0;                       ///< number of values per contact
 
     /// The layout for the given keywords (any order, as on the compute's
     /// command line; empty = the LIGGGHTS default set) and the number of
