@@ -22,6 +22,7 @@ add_executable(test_lammps_deck test_lammps_deck.cpp)
 target_link_libraries(test_lammps_deck PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest_main)
 target_compile_definitions(test_lammps_deck PRIVATE
   CRUSHPROB_LMP_EXECUTABLE="${CRUSHPROB_LMP}"
-  CRUSHPROB_LAMMPS_DECK="${PROJECT_SOURCE_DIR}/examples/lammps/in.compress")
+  CRUSHPROB_LAMMPS_DECK="${PROJECT_SOURCE_DIR}/examples/lammps/in.compress"
+  CRUSHPROB_DECK_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/lammps_deck")
 add_test(NAME lammps_deck COMMAND test_lammps_deck)
 set_tests_properties(lammps_deck PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

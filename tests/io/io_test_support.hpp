@@ -19,9 +19,12 @@ inline std::string fixture(const std::string& name) {
     return std::string(CRUSHPROB_IO_TEST_DATA) + "/" + name;
 }
 
-/// Writes `text` to a fresh file in the temp directory and returns its path.
+/// Writes `text` to a fresh file in a temp folder of the running test (so
+/// that tests run in parallel never share a file) and returns its path.
 inline std::string write_temp(const std::string& name, const std::string& text) {
-    const auto dir = std::filesystem::temp_directory_path() / "crushprob_io_tests";
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    const auto dir = std::filesystem::temp_directory_path() / "crushprob_io_tests" /
+                     (std::string(test->test_suite_name()) + "." + test->name());
     std::filesystem::create_directories(dir);
     const auto path = (dir / name).string();
     std::ofstream out(path, std::ios::binary);

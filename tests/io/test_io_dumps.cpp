@@ -112,16 +112,12 @@ TEST(LammpsDumps, ReduceASnapshotWithItsWallContacts) {
     ASSERT_TRUE(atoms.next_snapshot() && contacts.next_snapshot());
     ASSERT_TRUE(atoms.next_snapshot() && contacts.next_snapshot());
     ASSERT_EQ(atoms.timestep(), contacts.timestep());
-    particle_table table;
-    std::vector<contact_record> walls;
-    particle_record p;
-    while (atoms.next(p)) {
-        table.add(p);
-        walls.insert(walls.end(), atoms.wall_contacts().begin(), atoms.wall_contacts().end());
-    }
+    const lammps_atom_snapshot snapshot = read_atom_snapshot(atoms);
+    const particle_table& table = snapshot.particles;
+    ASSERT_EQ(snapshot.wall_contacts.size(), 1u);
     max_force_accumulator accumulator(table);
     accumulator.add_all(contacts);
-    for (const auto& w : walls) accumulator.add(w);
+    for (const auto& w : snapshot.wall_contacts) accumulator.add(w);
     const particle_forces& forces = accumulator.result();
     // snapshot 2000: (1,2) 20.25 N, (2,3) -0.5 N, atom 3 on the wall at 9.5 N;
     // the table order is the dump's: ids 3, 1, 2

@@ -68,7 +68,7 @@ TEST(LammpsDeck, CompressionDumpsAgreeWithContactLawAndWallStress) {
     std::string reason;
     if (!lmp_available(reason)) GTEST_SKIP() << reason;
 
-    const fs::path out = fs::temp_directory_path() / "crushprob_lammps_deck";
+    const fs::path out = CRUSHPROB_DECK_WORK_DIR;  // in the build tree: one per build
     fs::remove_all(out);
     fs::create_directories(out);
     const std::string command = std::string("\"") + CRUSHPROB_LMP_EXECUTABLE + "\" -in \"" +
@@ -94,13 +94,9 @@ TEST(LammpsDeck, CompressionDumpsAgreeWithContactLawAndWallStress) {
         SCOPED_TRACE("timestep " + std::to_string(atoms.timestep()));
         ++snapshots;
 
-        particle_table table;
-        std::vector<contact_record> all;
-        particle_record p;
-        while (atoms.next(p)) {
-            table.add(p);
-            all.insert(all.end(), atoms.wall_contacts().begin(), atoms.wall_contacts().end());
-        }
+        lammps_atom_snapshot snapshot = read_atom_snapshot(atoms);
+        const particle_table& table = snapshot.particles;
+        std::vector<contact_record> all = std::move(snapshot.wall_contacts);
         ASSERT_EQ(table.size(), 500u);
         for (const auto& q : table.particles()) {
             EXPECT_GE(q.radius, 0.001 - 1e-9);

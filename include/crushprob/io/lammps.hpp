@@ -26,6 +26,7 @@
 #include <crushprob/io/detail/dump_snapshot.hpp>
 #include <crushprob/io/detail/fields.hpp>
 #include <crushprob/io/records.hpp>
+#include <crushprob/io/reduce.hpp>
 
 #include <array>
 #include <cmath>
@@ -271,6 +272,24 @@ private:
     std::vector<contact_record> wall_contacts_;
     std::unordered_map<particle_id, std::size_t> first_line_;
 };
+
+/// The particles of one atom-dump snapshot and the wall contacts dumped with them.
+struct lammps_atom_snapshot {
+    particle_table particles;                 ///< every atom of the snapshot
+    std::vector<contact_record> wall_contacts;  ///< their wall contacts (contact_record::wall)
+};
+
+/// Reads the rest of the current snapshot of `atoms` (call next_snapshot() first).
+inline lammps_atom_snapshot read_atom_snapshot(lammps_atom_reader& atoms) {
+    lammps_atom_snapshot out;
+    particle_record p;
+    while (atoms.next(p)) {
+        out.particles.add(p);
+        out.wall_contacts.insert(out.wall_contacts.end(), atoms.wall_contacts().begin(),
+                                 atoms.wall_contacts().end());
+    }
+    return out;
+}
 
 }  // namespace io
 }  // namespace crushprob

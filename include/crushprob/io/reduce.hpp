@@ -31,8 +31,9 @@ namespace io {
 /// The particles of one snapshot, found by id in constant time.
 ///
 /// Ids that are compact (the usual 1..N of DEM engines) are looked up in a
-/// direct table; sparse ids fall back to a hash map. Lookups are not
-/// thread-safe while particles are still being added.
+/// direct table; sparse ids fall back to a hash map. The first find() after
+/// an add() builds the direct table, so call find() once before sharing a
+/// table between threads.
 class particle_table {
 public:
     /// Adds a particle; throws invalid_parameter on a duplicate id or a
