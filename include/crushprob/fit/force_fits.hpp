@@ -200,12 +200,18 @@ inline force_fit_result<power_exponential_force<double>> fit_power_exponential(
     auto expected = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& mu) {
         mu.resize(static_cast<Eigen::Index>(histogram.bins.size()));
         // a ≥ 0 is Eq. 1's domain: ln g must stay finite down to f = 0.
-        if (!(detail::power_exponential_natural(theta)[0] >= 0)) { mu.setConstant(std::numeric_limits<double>::quiet_NaN()); return; }
-        for (std::size_t k = 0; k < histogram.bins.size(); ++k)
+        const Eigen::VectorXd natural = detail::power_exponential_natural(theta);
+        if (!natural.allFinite() || !(natural[0] >= 0)) { mu.setConstant(std::numeric_limits<double>::quiet_NaN()); return; }
+        const std::size_t last = histogram.bins.size() - 1;
+        for (std::size_t k = 0; k < last; ++k)
             mu[static_cast<Eigen::Index>(k)] = n * detail::bin_integral(
                 [&](double f) { return detail::power_exponential_log_pdf(theta, f); }, histogram.bins[k].lower, histogram.bins[k].upper);
+        // The top bin ends at the largest sample, so it always holds that sample: fitted as
+        // [lower, ∞) it carries no bias from that data-chosen edge.
+        mu[static_cast<Eigen::Index>(last)] =
+            n * power_exponential_force<double>(natural[0], natural[1], natural[2], natural[3]).survival(histogram.bins[last].lower);
     };
-    const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context);
+    const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context, true);
     const Eigen::VectorXd natural = detail::power_exponential_natural(outcome.least_squares.parameters);
     if (!(natural[0] >= 0))
         throw fit_failed(fit_status::stalled, std::string("crushprob: ") + context + ": fitted a = " +
@@ -264,12 +270,13 @@ inline force_fit_result<exponential_tail_force<double>> fit_exponential_tail(
         if (!(beta > 0)) { mu.setConstant(std::numeric_limits<double>::quiet_NaN()); return; }
         for (std::size_t k = 0; k < used; ++k) {
             const histogram_bin& bin = histogram.bins[first + k];
-            // N (α/β) e^{−β l} (1 − e^{−β w}), with expm1 for narrow bins.
-            mu[static_cast<Eigen::Index>(k)] =
-                n * std::exp(theta[0] - std::log(beta) - beta * bin.lower) * -std::expm1(-beta * bin.width);
+            // N (α/β) e^{−β l} (1 − e^{−β w}), with expm1 for narrow bins; the top bin,
+            // whose edge is the largest sample, is open: N (α/β) e^{−β l}.
+            const double share = k + 1 == used ? 1.0 : -std::expm1(-beta * bin.width);
+            mu[static_cast<Eigen::Index>(k)] = n * std::exp(theta[0] - std::log(beta) - beta * bin.lower) * share;
         }
     };
-    const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context);
+    const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context, false);
     auto natural = [](const Eigen::VectorXd& theta) {
         Eigen::VectorXd out(2);
         out << std::exp(theta[0]), theta[1];
@@ -327,8 +334,10 @@ inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_rad
             for (int q = 0; q < 5; ++q) {
                 const double index = std::clamp(middle + half * detail::legendre5_nodes()[q], 0.0, 1.0);
                 const double weight = n * half * detail::legendre5_weights()[q];
-                for (std::size_t e = 0; e < log_survival.size(); ++e)
+                for (std::size_t e = 0; e + 1 < log_survival.size(); ++e)
                     log_survival[e] = model.log_survival(histogram.force_edges[e], index);
+                // The top column, ending at the largest sample, is fitted as open: S(∞) = 0.
+                log_survival.back() = -std::numeric_limits<double>::infinity();
                 for (std::size_t column = 0; column < columns; ++column) {
                     // S(lo) − S(hi) = S(lo)(1 − e^{ln S(hi) − ln S(lo)}): no cancellation deep in the tail.
                     const double in_bin = std::exp(log_survival[column]) *
@@ -338,7 +347,7 @@ inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_rad
             }
         }
     };
-    const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context);
+    const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context, true);
     const Eigen::VectorXd values = detail::two_regime_natural(outcome.least_squares.parameters);
     const Eigen::MatrixXd covariance = detail::propagate_covariance(
         detail::two_regime_natural, outcome.least_squares.parameters, outcome.least_squares.covariance);

@@ -73,9 +73,13 @@ struct poisson_fit_outcome {
 /// \param expected callable `void(const Eigen::VectorXd& theta, Eigen::VectorXd& mu)`; non-finite μ
 ///        marks θ outside the model's domain.
 /// \throws fit_failed when a pass does not converge or the reweighting does not settle
+/// \param total_is_fixed true when the bins hold every sample (the top bin open), so Σ n_i = N is
+///        fixed by design rather than Poisson: the covariance is then conditioned on Σ μ_i = N,
+///        which removes the √N fluctuation of the total from amplitude-type parameters.
 template <class Expected>
 poisson_fit_outcome fit_poisson_counts(const std::vector<double>& counts, Expected expected, const Eigen::VectorXd& initial,
-                                       const force_fit_options& options, const std::string& context) {
+                                       const force_fit_options& options, const std::string& context,
+                                       bool total_is_fixed) {
     const Eigen::Index m = static_cast<Eigen::Index>(counts.size());
     Eigen::VectorXd observed(m);
     for (Eigen::Index i = 0; i < m; ++i) observed[i] = counts[static_cast<std::size_t>(i)];
@@ -111,6 +115,28 @@ poisson_fit_outcome fit_poisson_counts(const std::vector<double>& counts, Expect
         throw fit_failed(fit_status::iteration_limit,
                          "crushprob: " + context + ": fit failed: Poisson reweighting did not settle in " +
                              std::to_string(passes) + " passes");
+    if (total_is_fixed) {
+        // Gaussian conditioning of θ̂ on the total: C − (Cg)(Cg)ᵀ/(gᵀCg), g = ∇_θ Σ μ_i.
+        const Eigen::Index n = theta.size();
+        Eigen::VectorXd total_gradient(n);
+        for (Eigen::Index j = 0; j < n; ++j) {
+            const double h = 1e-6 * std::max(std::abs(theta[j]), 1.0);
+            Eigen::VectorXd shifted = theta;
+            shifted[j] = theta[j] + h;
+            expected(shifted, mu);
+            const double up = mu.sum();
+            shifted[j] = theta[j] - h;
+            expected(shifted, mu);
+            total_gradient[j] = (up - mu.sum()) / (2 * h);
+        }
+        Eigen::MatrixXd& covariance = outcome.least_squares.covariance;
+        const Eigen::VectorXd projected = covariance * total_gradient;
+        const double total_variance = total_gradient.dot(projected);
+        if (total_gradient.allFinite() && total_variance > 0) {
+            covariance -= projected * projected.transpose() / total_variance;
+            outcome.least_squares.standard_errors = covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+        }
+    }
     expected(theta, mu);
     double chi2 = 0;
     for (Eigen::Index i = 0; i < m; ++i) {

@@ -1,0 +1,217 @@
+// The force fits recover the parameters of synthetic samples drawn from each
+// model (Eqs. 1, 2 and 11) within three standard errors, report failure when
+// they cannot converge, reject bad input by name, and hand back models that
+// plug into make_scene.
+
+#include <crushprob/fit/force_fits.hpp>
+#include <crushprob/probability.hpp>
+#include <crushprob/strength/weibull.hpp>
+
+#include <crushprob_test_support.hpp>
+
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/tools/roots.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+using crushprob_test::throws_naming;
+
+namespace {
+
+/// f + a ~ Γ(b+1, rate c) truncated to f ≥ 0 is exactly Eq. 1 normalised: draw and reject.
+std::vector<double> draw_power_exponential(double a, double b, double c, std::size_t count, std::uint64_t seed) {
+    std::mt19937_64 engine(seed);
+    std::gamma_distribution<double> shifted(b + 1, 1 / c);
+    std::vector<double> f;
+    while (f.size() < count) {
+        const double x = shifted(engine);
+        if (x >= a) f.push_back(x - a);
+    }
+    return f;
+}
+
+void expect_within_three_errors(const crushprob::fitted_parameter& p, double truth) {
+    EXPECT_LT(std::abs(p.value - truth), 3 * p.standard_error)
+        << p.name << " = " << p.value << " ± " << p.standard_error << ", truth " << truth;
+    EXPECT_GT(p.standard_error, 0) << p.name;
+}
+
+crushprob::histogram_options unit_normalisation() {
+    crushprob::histogram_options options;
+    options.normalising_force = 1;  // the drawn f are already normalised
+    return options;
+}
+
+}  // namespace
+
+TEST(PowerExponentialFit, RecoversEq1FromItsOwnSamples) {
+    const double a = 2.6, b = 53, c = 15;
+    const double d = crushprob::power_exponential_force<double>(a, b, c, 54).normalised().d();
+    const auto h = crushprob::make_force_histogram(draw_power_exponential(a, b, c, 20000, 7), unit_normalisation());
+    const auto fit = crushprob::fit_power_exponential(h);
+    ASSERT_TRUE(fit.least_squares.converged());
+    expect_within_three_errors(fit.parameter("a"), a);
+    expect_within_three_errors(fit.parameter("b"), b);
+    expect_within_three_errors(fit.parameter("c"), c);
+    expect_within_three_errors(fit.parameter("d"), d);
+    EXPECT_NEAR(fit.model.mass(), 1.0, 0.02);
+    EXPECT_GT(fit.goodness.p_value, 0.001);
+    EXPECT_EQ(fit.goodness.degrees_of_freedom, h.bins.size() - 4);
+    EXPECT_EQ(fit.covariance.rows(), 4);
+}
+
+TEST(PowerExponentialFit, NormalisingBySampleMeanRescalesTheParameters) {
+    // f' = f/s turns (a, b, c, d) into (a/s, b, cs, d − (b+1) ln s): the fit must find that.
+    const double a = 2.6, b = 53, c = 15;
+    const double d = crushprob::power_exponential_force<double>(a, b, c, 54).normalised().d();
+    std::vector<double> forces = draw_power_exponential(a, b, c, 20000, 8);
+    for (double& f : forces) f *= 60;  // newtons: F̄ ≈ 61 N
+    const auto h = crushprob::make_force_histogram(forces);
+    const double s = h.mean_force / 60;
+    const auto fit = crushprob::fit_power_exponential(h);
+    expect_within_three_errors(fit.parameter("a"), a / s);
+    expect_within_three_errors(fit.parameter("b"), b);
+    expect_within_three_errors(fit.parameter("c"), c * s);
+    expect_within_three_errors(fit.parameter("d"), d - (b + 1) * std::log(s));
+    EXPECT_NEAR(fit.model.normalised().mean(), 1.0, 0.01);  // the mean of f = F/F̄ is one by construction
+}
+
+TEST(PowerExponentialFit, APaperStartingPointConvergesToTheSameFit) {
+    const auto h = crushprob::make_force_histogram(draw_power_exponential(2.6, 53, 15, 10000, 9), unit_normalisation());
+    const auto from_moments = crushprob::fit_power_exponential(h);
+    crushprob::power_exponential_fit_options options;
+    options.initial_guess = crushprob::power_exponential_force<double>(2.6, 53, 15, 54);
+    const auto from_paper = crushprob::fit_power_exponential(h, options);
+    for (const char* name : {"a", "b", "c", "d"})
+        EXPECT_NEAR(from_paper.parameter(name).value, from_moments.parameter(name).value,
+                    1e-3 * from_moments.parameter(name).standard_error) << name;
+}
+
+TEST(PowerExponentialFit, AFitThatCannotConvergeThrowsInsteadOfReturningTheGuess) {
+    const auto h = crushprob::make_force_histogram(draw_power_exponential(2.6, 53, 15, 5000, 10), unit_normalisation());
+    crushprob::power_exponential_fit_options options;
+    options.least_squares.max_iterations = 1;
+    options.initial_guess = crushprob::power_exponential_force<double>(0.5, 3, 4, 1);
+    EXPECT_TRUE(throws_naming<crushprob::fit_failed>([&] { crushprob::fit_power_exponential(h, options); },
+                                                     {"fit_power_exponential", "fit failed", "iteration limit"}));
+    try {
+        crushprob::fit_power_exponential(h, options);
+    } catch (const crushprob::fit_failed& failure) {
+        EXPECT_EQ(failure.status(), crushprob::fit_status::iteration_limit);
+    }
+}
+
+TEST(ExponentialTailFit, RecoversEq2AboveF0) {
+    // A fraction q of the samples is f0 + Exp(β), the rest uniform below f0: above f0 the
+    // density relative to all samples is α e^{−βf} with α = q β e^{β f0}.
+    const double beta = 3.77, f0 = 2.0, q = 0.1;
+    std::mt19937_64 engine(21);
+    std::exponential_distribution<double> excess(beta);
+    std::uniform_real_distribution<double> body(0, f0), unit(0, 1);
+    std::vector<double> f(20000);
+    for (double& x : f) x = unit(engine) < q ? f0 + excess(engine) : body(engine);
+    auto options = unit_normalisation();
+    options.tail_start = f0;
+    const auto h = crushprob::make_force_histogram(f, options);
+    const auto fit = crushprob::fit_exponential_tail(h, f0);
+    expect_within_three_errors(fit.parameter("alpha"), q * beta * std::exp(beta * f0));
+    expect_within_three_errors(fit.parameter("beta"), beta);
+    EXPECT_EQ(fit.model.domain_lower(), f0);
+    EXPECT_NEAR(fit.model.mass(), q, 0.01);  // the tail's share of the samples
+    EXPECT_GT(fit.goodness.p_value, 0.001);
+}
+
+TEST(ExponentialTailFit, RejectsF0OutsideTheData) {
+    const auto h = crushprob::make_force_histogram(draw_power_exponential(2.6, 53, 15, 3000, 22), unit_normalisation());
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    using crushprob::fit_exponential_tail;
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([&] { fit_exponential_tail(h, -0.5); }, {"f0", "-0.5"}));
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([&] { fit_exponential_tail(h, nan); }, {"f0", "nan"}));
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([&] { fit_exponential_tail(h, 50.0); }, {"f0", "50", "largest"}));
+    const double near_top = h.edges[h.edges.size() - 2];
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([&] { fit_exponential_tail(h, near_top); }, {"f0", "at least 3 bins"}));
+}
+
+namespace {
+
+/// Samples of the joint pdf G(f, I)/M_tot on f ≥ 0, I ∈ [0, 1]: I by rejection from its
+/// marginal M(I) = S(0 | I), then f by inverting the conditional survival.
+struct joint_sample {
+    std::vector<double> f, radius;
+    double total_mass = 0;
+};
+
+joint_sample draw_two_regime(const crushprob::two_regime_force<double>& g, std::size_t count, std::uint64_t seed) {
+    joint_sample out;
+    out.total_mass = boost::math::quadrature::gauss_kronrod<double, 31>::integrate([&](double i) { return g.mass(i); }, 0.0, 1.0);
+    double bound = 0;
+    for (int k = 0; k <= 100; ++k) bound = std::max(bound, g.mass(k / 100.0));
+    bound *= 1.05;
+    std::mt19937_64 engine(seed);
+    std::uniform_real_distribution<double> unit(0, 1);
+    while (out.f.size() < count) {
+        const double index = unit(engine);
+        if (unit(engine) * bound > g.mass(index)) continue;
+        const double target = std::log(unit(engine)) + g.log_survival(0, index);
+        auto above = [&](double x) { return g.log_survival(x, index) - target; };
+        double hi = 1;
+        while (above(hi) > 0) hi *= 2;
+        std::uintmax_t iterations = 100;
+        const auto root = boost::math::tools::toms748_solve(above, 0.0, hi, boost::math::tools::eps_tolerance<double>(40), iterations);
+        out.f.push_back((root.first + root.second) / 2);
+        out.radius.push_back(1e-3 * (1 + index));
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(TwoRegimeFit, RecoversEq11FromJointSamples) {
+    const crushprob::two_regime_force<double> truth(0.8, 0.45, 0.30, 15.0, -4.2, -35.0, 0.9);
+    const joint_sample s = draw_two_regime(truth, 30000, 31);
+    auto options = unit_normalisation();
+    options.radius_bins = 5;
+    options.radius_min = 1e-3;
+    options.radius_max = 2e-3;
+    const auto h = crushprob::make_force_radius_histogram(s.f, s.radius, options);
+    const auto fit = crushprob::fit_two_regime(h);  // starts from the paper's values
+    // The fit is of the joint density, whose mass is one: the amplitudes come out divided by M_tot.
+    expect_within_three_errors(fit.parameter("A1"), truth.A1() / s.total_mass);
+    expect_within_three_errors(fit.parameter("mu"), truth.mu());
+    expect_within_three_errors(fit.parameter("sigma"), truth.sigma());
+    expect_within_three_errors(fit.parameter("A2"), truth.A2() / s.total_mass);
+    expect_within_three_errors(fit.parameter("B2"), truth.B2());
+    expect_within_three_errors(fit.parameter("theta_deg"), truth.theta_deg());
+    EXPECT_EQ(fit.model.u_break(), 0.9);
+    EXPECT_GT(fit.goodness.p_value, 0.001);
+    EXPECT_EQ(fit.goodness.bins, h.cells.size());
+}
+
+TEST(TwoRegimeFit, AFitThatCannotConvergeThrows) {
+    const crushprob::two_regime_force<double> truth(0.8, 0.45, 0.30, 15.0, -4.2, -35.0, 0.9);
+    const joint_sample s = draw_two_regime(truth, 3000, 32);
+    const auto h = crushprob::make_force_radius_histogram(s.f, s.radius);
+    crushprob::two_regime_fit_options options;
+    options.least_squares.max_iterations = 1;
+    EXPECT_TRUE(throws_naming<crushprob::fit_failed>([&] { crushprob::fit_two_regime(h, options); },
+                                                     {"fit_two_regime", "fit failed"}));
+    options.u_break = std::numeric_limits<double>::infinity();
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([&] { crushprob::fit_two_regime(h, options); },
+                                                            {"u_break", "inf"}));
+}
+
+TEST(ForceFits, FittedModelsPlugIntoAScene) {
+    const auto h = crushprob::make_force_histogram(draw_power_exponential(2.6, 53, 15, 5000, 41), unit_normalisation());
+    const auto body = crushprob::fit_power_exponential(h);
+    const auto tail = crushprob::fit_exponential_tail(h, 2.0);
+    const crushprob::weibull_strength<double> strength(5.0, 400.0);
+    const auto p_body = crushprob::crush_probability(crushprob::make_scene(body.model.normalised(), strength), 150.0);
+    const auto p_tail = crushprob::crush_probability(crushprob::make_scene(tail.model, strength), 60.0);
+    EXPECT_GT(p_body.value, 0);
+    EXPECT_LT(p_body.value, 1);
+    EXPECT_GT(p_tail.value, 0);
+    EXPECT_LT(p_tail.value, 1);
+}
