@@ -104,6 +104,22 @@ TEST(PowerExponentialFit, AFitThatCannotConvergeThrowsInsteadOfReturningTheGuess
     }
 }
 
+TEST(ForceFits, RejectTooFewSamples) {
+    const auto few = crushprob::make_force_histogram(draw_power_exponential(2.6, 53, 15, 30, 23), unit_normalisation());
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([&] { crushprob::fit_power_exponential(few); },
+                                                            {"fit_power_exponential", "samples", "30"}));
+    auto options = unit_normalisation();
+    options.tail_start = 0.5;
+    options.tail_bins = 40;
+    options.min_tail_count = 1;  // three sparse top bins hold fewer than 10 samples
+    const auto thin = crushprob::make_force_histogram(draw_power_exponential(2.6, 53, 15, 200, 24), options);
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>(
+        [&] { crushprob::fit_exponential_tail(thin, thin.edges[thin.edges.size() - 4]); }, {"f0", "at least 10 samples"}));
+    const auto pairs = crushprob::make_force_radius_histogram({1.0, 2.0, 1.5}, {1e-3, 2e-3, 1.5e-3});
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([&] { crushprob::fit_two_regime(pairs); },
+                                                            {"fit_two_regime", "samples", "3"}));
+}
+
 TEST(ExponentialTailFit, RecoversEq2AboveF0) {
     // A fraction q of the samples is f0 + Exp(β), the rest uniform below f0: above f0 the
     // density relative to all samples is α e^{−βf} with α = q β e^{β f0}.

@@ -192,6 +192,8 @@ inline force_fit_result<power_exponential_force<double>> fit_power_exponential(
     const force_histogram& histogram, const power_exponential_fit_options& options = {}) {
     const char* context = "fit_power_exponential";
     detail::require_count(context, "histogram.bins", histogram.bins.size(), 5);
+    // Ten samples per parameter: fewer cannot pin down a skewness, the weakest of the four.
+    detail::require_count(context, "histogram samples", histogram.sample_count(), 40);
     const power_exponential_force<double> start =
         options.initial_guess ? *options.initial_guess : detail::power_exponential_from_moments(histogram.samples);
     const Eigen::VectorXd initial = detail::power_exponential_internal(start);
@@ -250,16 +252,17 @@ inline force_fit_result<exponential_tail_force<double>> fit_exponential_tail(
                               std::to_string(used) + ")", detail::format_value(f0));
     const double n = static_cast<double>(histogram.sample_count());
     const double tail_lower = histogram.bins[first].lower;
+    double excess = 0;
+    std::size_t tail_count = 0;
+    for (double f : histogram.samples)
+        if (f >= tail_lower) { excess += f - tail_lower; ++tail_count; }
+    if (tail_count < 10 || !(excess > 0))
+        detail::throw_invalid(context, "f0", "must leave at least 10 samples above it (it leaves " +
+                              std::to_string(tail_count) + ")", detail::format_value(f0));
     Eigen::VectorXd initial(2);
     if (options.initial_guess) {
         initial << std::log(options.initial_guess->alpha()), options.initial_guess->beta();
     } else {
-        double excess = 0;
-        std::size_t tail_count = 0;
-        for (double f : histogram.samples)
-            if (f >= tail_lower) { excess += f - tail_lower; ++tail_count; }
-        if (tail_count == 0 || !(excess > 0))
-            detail::throw_invalid(context, "f0", "must leave samples above it", detail::format_value(f0));
         const double beta = static_cast<double>(tail_count) / excess;
         initial << std::log(static_cast<double>(tail_count) / n * beta) + beta * tail_lower, beta;
     }
@@ -304,6 +307,7 @@ inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_rad
     const char* context = "fit_two_regime";
     detail::require_finite(context, "u_break", options.u_break);
     detail::require_count(context, "histogram.cells", histogram.cells.size(), 7);
+    detail::require_count(context, "histogram samples", histogram.sample_count(), 60);  // ten per parameter
     const two_regime_force<double> start =
         options.initial_guess ? *options.initial_guess
                               : two_regime_force<double>(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, options.u_break);
