@@ -5,6 +5,8 @@
 
 #include <crushprob/fit/force_fits.hpp>
 #include <crushprob/probability.hpp>
+#include <crushprob/size/uniform_radius.hpp>
+#include <crushprob/strength/characteristic_stress.hpp>
 #include <crushprob/strength/weibull.hpp>
 
 #include <crushprob_test_support.hpp>
@@ -204,6 +206,31 @@ TEST(TwoRegimeFit, RecoversEq11FromJointSamples) {
     EXPECT_EQ(fit.model.u_break(), 0.9);
     EXPECT_GT(fit.goodness.p_value, 0.001);
     EXPECT_EQ(fit.goodness.bins, h.cells.size());
+}
+
+TEST(TwoRegimeFit, FittedModelPlugsIntoASizeDependentScene) {
+    const crushprob::two_regime_force<double> truth(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9);
+    const joint_sample s = draw_two_regime(truth, 5000, 33);
+    const auto fit = crushprob::fit_two_regime(crushprob::make_force_radius_histogram(s.f, s.radius));
+    const auto scene = crushprob::make_scene(fit.model.normalised(), crushprob::characteristic_stress_strength<double>(40e6),
+                                             crushprob::uniform_radius<double>(1e-3, 2e-3));
+    const auto p = crushprob::crush_probability(scene, 80.0);
+    EXPECT_GT(p.value, 0);
+    EXPECT_LT(p.value, 1);
+}
+
+TEST(PowerExponentialFit, ObservedCountWeightingIsASinglePass) {
+    const auto h = crushprob::make_force_histogram(draw_power_exponential(2.6, 53, 15, 20000, 11), unit_normalisation());
+    crushprob::power_exponential_fit_options options;
+    options.weighting = crushprob::count_weighting::observed;
+    const auto neyman = crushprob::fit_power_exponential(h, options);
+    const auto poisson = crushprob::fit_power_exponential(h);
+    EXPECT_EQ(neyman.passes, 1u);
+    EXPECT_GT(poisson.passes, 1u);
+    // With 20 000 samples the two weightings differ by well under a standard error.
+    for (const char* name : {"a", "b", "c"})
+        EXPECT_LT(std::abs(neyman.parameter(name).value - poisson.parameter(name).value), poisson.parameter(name).standard_error)
+            << name;
 }
 
 TEST(TwoRegimeFit, AFitThatCannotConvergeThrows) {

@@ -16,6 +16,7 @@
 
 #include <Eigen/Dense>
 
+#include <boost/math/constants/constants.hpp>
 #include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 
@@ -296,8 +297,9 @@ inline force_fit_result<exponential_tail_force<double>> fit_exponential_tail(
 /// Fits Eq. 11's G(f, I_R) (A1, μ, σ, A2, B2, θ; u_break fixed) to the joint (f, I_R) histogram.
 ///
 /// A cell's expected count is N ∫_{ΔI} [S(f_lo | I) − S(f_hi | I)] dI with the model's closed-form
-/// survival in f and 5-point Gauss–Legendre in I. G is thus fitted as the joint pdf of (f, I_R),
-/// which is the conditional g(f | I_R) when radii are uniform (docs/fitting.md). The iteration
+/// survival in f and 5-point Gauss–Legendre in I, split where the break line crosses the f edge
+/// (the kink there would otherwise make χ² non-smooth and stall the fit). G is thus fitted as the
+/// joint pdf of (f, I_R), which is the conditional g(f | I_R) when radii are uniform (docs/fitting.md). The iteration
 /// runs in (ln A1, μ, ln σ, ln A2, ln(−B2), θ_deg), which keeps the constructor's signs.
 /// \param histogram from make_force_radius_histogram, with more cells than 6
 /// \throws fit_failed when the fit does not converge
@@ -320,7 +322,7 @@ inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_rad
     for (const auto& cell : histogram.cells) counts.push_back(static_cast<double>(cell.force_bin.count));
     const double n = static_cast<double>(histogram.sample_count());
     const std::size_t rows = histogram.rows(), columns = histogram.columns();
-    std::vector<double> log_survival(histogram.force_edges.size());
+    std::vector<double> row_survival(histogram.force_edges.size());
     auto expected = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& mu) {
         mu.setZero(static_cast<Eigen::Index>(counts.size()));
         if (!theta.allFinite() || !(std::abs(theta[5]) < 89.9)) { mu.setConstant(std::numeric_limits<double>::quiet_NaN()); return; }
@@ -332,23 +334,31 @@ inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_rad
             return;
         }
         const two_regime_force<double>& model = *trial;
+        const double angle = theta[5] * boost::math::constants::pi<double>() / 180;
+        const double cos_theta = std::cos(angle), sin_theta = std::sin(angle);
+        auto integrate_index = [&](double x, double from, double to) {
+            const double half = (to - from) / 2, middle = (to + from) / 2;
+            double sum = 0;
+            for (int q = 0; q < 5; ++q)
+                sum += detail::legendre5_weights()[q] *
+                       model.survival(x, std::clamp(middle + half * detail::legendre5_nodes()[q], 0.0, 1.0));
+            return half * sum;
+        };
         for (std::size_t row = 0; row < rows; ++row) {
             const double lower = histogram.index_edges[row], upper = histogram.index_edges[row + 1];
-            const double half = (upper - lower) / 2, middle = (upper + lower) / 2;
-            for (int q = 0; q < 5; ++q) {
-                const double index = std::clamp(middle + half * detail::legendre5_nodes()[q], 0.0, 1.0);
-                const double weight = n * half * detail::legendre5_weights()[q];
-                for (std::size_t e = 0; e + 1 < log_survival.size(); ++e)
-                    log_survival[e] = model.log_survival(histogram.force_edges[e], index);
-                // The top column, ending at the largest sample, is fitted as open: S(∞) = 0.
-                log_survival.back() = -std::numeric_limits<double>::infinity();
-                for (std::size_t column = 0; column < columns; ++column) {
-                    // S(lo) − S(hi) = S(lo)(1 − e^{ln S(hi) − ln S(lo)}): no cancellation deep in the tail.
-                    const double in_bin = std::exp(log_survival[column]) *
-                                          -std::expm1(log_survival[column + 1] - log_survival[column]);
-                    mu[static_cast<Eigen::Index>(row * columns + column)] += weight * in_bin;
-                }
+            for (std::size_t e = 0; e + 1 < row_survival.size(); ++e) {
+                const double x = histogram.force_edges[e];
+                // S(x | I) has a kink in I where the break line u = u_break crosses x (G jumps
+                // there); splitting at it keeps the quadrature, and so χ²(θ), smooth in θ.
+                const double crossing = sin_theta != 0 ? (options.u_break - x * cos_theta) / sin_theta : lower;
+                row_survival[e] = crossing > lower && crossing < upper
+                                      ? integrate_index(x, lower, crossing) + integrate_index(x, crossing, upper)
+                                      : integrate_index(x, lower, upper);
             }
+            // The top column, ending at the largest sample, is fitted as open: S(∞) = 0.
+            row_survival.back() = 0;
+            for (std::size_t column = 0; column < columns; ++column)
+                mu[static_cast<Eigen::Index>(row * columns + column)] = n * (row_survival[column] - row_survival[column + 1]);
         }
     };
     const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context, true);
