@@ -122,6 +122,18 @@ TEST(ForceFits, RejectTooFewSamples) {
                                                             {"fit_two_regime", "samples", "3"}));
 }
 
+TEST(PowerExponentialFit, ALeftSkewedSampleHasNoEq1FitAndSaysSo) {
+    // A left-skewed sample (a reflected gamma) lies beyond Eq. 1's family: its best fit would need
+    // negative skewness, past the Gaussian limit b → ∞.
+    std::mt19937_64 engine(12);
+    std::gamma_distribution<double> gamma(20, 0.05);
+    std::vector<double> f(20000);
+    for (double& x : f) x = std::max(3.0 - gamma(engine) * 2, 0.0);
+    const auto h = crushprob::make_force_histogram(f);
+    EXPECT_TRUE(throws_naming<crushprob::fit_failed>([&] { crushprob::fit_power_exponential(h); },
+                                                     {"fit_power_exponential", "fit failed", "Gaussian limit"}));
+}
+
 TEST(ExponentialTailFit, RecoversEq2AboveF0) {
     // A fraction q of the samples is f0 + Exp(β), the rest uniform below f0: above f0 the
     // density relative to all samples is α e^{−βf} with α = q β e^{β f0}.

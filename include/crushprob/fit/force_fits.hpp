@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -211,10 +212,24 @@ inline force_fit_result<power_exponential_force<double>> fit_power_exponential(
                 [&](double f) { return detail::power_exponential_log_pdf(theta, f); }, histogram.bins[k].lower, histogram.bins[k].upper);
         // The top bin ends at the largest sample, so it always holds that sample: fitted as
         // [lower, ∞) it carries no bias from that data-chosen edge.
-        mu[static_cast<Eigen::Index>(last)] =
-            n * power_exponential_force<double>(natural[0], natural[1], natural[2], natural[3]).survival(histogram.bins[last].lower);
+        try {
+            mu[static_cast<Eigen::Index>(last)] =
+                n * power_exponential_force<double>(natural[0], natural[1], natural[2], natural[3]).survival(histogram.bins[last].lower);
+        } catch (const std::exception&) {
+            // Γ(b+1, z) gives up for b in the millions, the Gaussian limit: reject the step.
+            mu.setConstant(std::numeric_limits<double>::quiet_NaN());
+        }
     };
-    const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context, true);
+    const detail::poisson_fit_outcome outcome = [&] {
+        try {
+            return detail::fit_poisson_counts(counts, expected, initial, options, context, true);
+        } catch (const fit_failed& failure) {
+            // The common cause deserves naming: Eq. 1 has no interior optimum for such data.
+            throw fit_failed(failure.status(), std::string(failure.what()) +
+                                                   "; Eq. 1 fails this way when the sample is barely right-skewed (its best"
+                                                   " fit is then the Gaussian limit b -> infinity) or needs a < 0");
+        }
+    }();
     const Eigen::VectorXd natural = detail::power_exponential_natural(outcome.least_squares.parameters);
     if (!(natural[0] >= 0))
         throw fit_failed(fit_status::stalled, std::string("crushprob: ") + context + ": fitted a = " +

@@ -37,7 +37,7 @@ struct force_fit_options {
     /// Variance model of the counts.
     count_weighting weighting = count_weighting::expected;
     /// Most reweighting passes before the fit is declared failed.
-    std::size_t max_reweighting_passes = 12;
+    std::size_t max_reweighting_passes = 40;  // each pass restarts from the last optimum, so passes are cheap
     /// Reweighting stops when no parameter moves by more than this many standard errors.
     double reweighting_tolerance = 1e-3;
 };
