@@ -1,0 +1,812 @@
+#include "dem/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+namespace crushprob::dem {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+// An overlap this large means the linear contact no longer describes what
+// happens; with the stable timestep and Table 1 it is never approached.
+constexpr double diverged_overlap_ratio = 0.5;
+// A sphere may start touching a wall (a prepared, loaded state) but not sunk
+// into it: more than this fraction of its radius is a configuration error.
+constexpr double max_initial_wall_overlap_ratio = 0.1;
+
+std::string format(double value) {
+    std::ostringstream out;
+    out.precision(17);
+    out << value;
+    return out.str();
+}
+
+[[noreturn]] void reject(const std::string& parameter, const std::string& requirement,
+                         const std::string& value) {
+    throw invalid_configuration("crushprob-dem: parameter '" + parameter + "' " + requirement +
+                                ", got " + value);
+}
+
+void require_positive(const std::string& parameter, double value) {
+    if (!std::isfinite(value) || !(value > 0)) reject(parameter, "must be positive and finite", format(value));
+}
+
+void require_non_negative(const std::string& parameter, double value) {
+    if (!std::isfinite(value) || value < 0)
+        reject(parameter, "must be non-negative and finite", format(value));
+}
+
+void require_finite(const std::string& parameter, double value) {
+    if (!std::isfinite(value)) reject(parameter, "must be finite", format(value));
+}
+
+void validate_law(const contact_law& law) {
+    require_positive("ball_normal_stiffness", law.ball_normal_stiffness);
+    require_positive("ball_shear_stiffness", law.ball_shear_stiffness);
+    require_positive("wall_normal_stiffness", law.wall_normal_stiffness);
+    require_positive("wall_shear_stiffness", law.wall_shear_stiffness);
+    require_non_negative("ball_friction", law.ball_friction);
+    require_non_negative("wall_friction", law.wall_friction);
+    if (law.wall_friction != 0.0)
+        reject("wall_friction", "must be 0 (friction on walls is not implemented)",
+               format(law.wall_friction));
+    require_positive("density", law.density);
+    if (!std::isfinite(law.local_damping) || law.local_damping < 0 || law.local_damping >= 1)
+        reject("local_damping", "must lie in [0, 1)", format(law.local_damping));
+    require_non_negative("viscous_normal_rate", law.viscous_normal_rate);
+    require_non_negative("viscous_tangential_rate", law.viscous_tangential_rate);
+}
+
+std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+    const auto lo = static_cast<std::uint64_t>(std::min(a, b));
+    const auto hi = static_cast<std::uint64_t>(std::max(a, b));
+    return (lo << 32) | hi;
+}
+
+struct keyed_shear {
+    std::uint64_t key;
+    double s[3];  // displacement of the higher id relative to the lower id
+};
+
+template <class T>
+void permute(std::vector<T>& data, const std::vector<std::uint32_t>& order) {
+    std::vector<T> sorted(data.size());
+    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = data[order[k]];
+    data.swap(sorted);
+}
+
+template <class T>
+void keep_only(std::vector<T>& data, const std::vector<std::uint8_t>& keep) {
+    std::size_t out = 0;
+    for (std::size_t k = 0; k < data.size(); ++k)
+        if (keep[k]) data[out++] = data[k];
+    data.resize(out);
+}
+
+double sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+double simulation::mass_of(double radius, double density) {
+    return density * 4.0 / 3.0 * pi * radius * radius * radius;
+}
+
+simulation::simulation(const std::vector<particle_spec>& particles, const box_walls& walls,
+                       const contact_law& law, const run_settings& settings)
+    : law_(law), k_(law), settings_(settings), dt_(settings.timestep), walls_(walls) {
+    validate_law(law_);
+    for (int w = 0; w < 6; ++w) {
+        require_finite("wall position[" + std::to_string(w) + "]", walls_.position[w]);
+        require_finite("wall velocity[" + std::to_string(w) + "]", walls_.velocity[w]);
+    }
+    for (int a = 0; a < 3; ++a)
+        if (!(walls_.position[2 * a + 1] > walls_.position[2 * a]))
+            reject("wall position[" + std::to_string(2 * a + 1) + "]",
+                   "must exceed wall position[" + std::to_string(2 * a) + "] = " +
+                       format(walls_.position[2 * a]),
+                   format(walls_.position[2 * a + 1]));
+    if (particles.empty()) reject("particles", "must not be empty", "0 particles");
+
+    const std::size_t n = particles.size();
+    id_.resize(n);
+    reference_radius_.resize(n);
+    x_.resize(n), y_.resize(n), z_.resize(n);
+    vx_.resize(n), vy_.resize(n), vz_.resize(n);
+    wx_.resize(n), wy_.resize(n), wz_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const particle_spec& p = particles[i];
+        const std::string name = "particle " + std::to_string(p.id);
+        require_positive(name + " radius", p.radius);
+        const double c[3] = {p.x, p.y, p.z};
+        const char* axis_name[3] = {"x", "y", "z"};
+        for (int a = 0; a < 3; ++a) {
+            require_finite(name + " " + axis_name[a], c[a]);
+            const double lo = walls_.position[2 * a], hi = walls_.position[2 * a + 1];
+            if (c[a] - lo < p.radius * (1 - max_initial_wall_overlap_ratio) ||
+                hi - c[a] < p.radius * (1 - max_initial_wall_overlap_ratio))
+                reject(name + " " + axis_name[a],
+                       "must keep the sphere (radius " + format(p.radius) + ") inside the walls [" +
+                           format(lo) + ", " + format(hi) + "]",
+                       format(c[a]));
+        }
+        for (double v : {p.vx, p.vy, p.vz}) require_finite(name + " velocity", v);
+        for (double v : {p.wx, p.wy, p.wz}) require_finite(name + " angular velocity", v);
+        id_[i] = p.id;
+        reference_radius_[i] = p.radius;
+        x_[i] = p.x, y_[i] = p.y, z_[i] = p.z;
+        vx_[i] = p.vx, vy_[i] = p.vy, vz_[i] = p.vz;
+        wx_[i] = p.wx, wy_[i] = p.wy, wz_[i] = p.wz;
+    }
+    {
+        std::vector<std::int64_t> ids = id_;
+        std::sort(ids.begin(), ids.end());
+        const auto dup = std::adjacent_find(ids.begin(), ids.end());
+        if (dup != ids.end()) reject("particle id", "must be unique", std::to_string(*dup));
+        if (ids.front() < 0 || ids.back() >= (std::int64_t{1} << 32))
+            reject("particle id", "must lie in [0, 2^32)",
+                   std::to_string(ids.front() < 0 ? ids.front() : ids.back()));
+    }
+    max_reference_radius_ = *std::max_element(reference_radius_.begin(), reference_radius_.end());
+    radius_ = reference_radius_;
+    mass_.resize(n), inv_mass_.resize(n), inv_inertia_.resize(n);
+    set_radius_scale(1.0);
+    validate_settings();
+
+    ax_.assign(n, 0), ay_.assign(n, 0), az_.assign(n, 0);
+    alx_.assign(n, 0), aly_.assign(n, 0), alz_.assign(n, 0);
+    max_normal_force_.assign(n, 0);
+    strength_.assign(n, std::numeric_limits<double>::infinity());
+    build_neighbour_list();
+    compute_forces(0.0);
+    check_finite_or_throw();
+}
+
+double simulation::timestep_limit() const {
+    const double m_min = *std::min_element(mass_.begin(), mass_.end());
+    const double k = std::max(law_.ball_normal_stiffness, law_.ball_shear_stiffness);
+    return stability_timestep_factor * std::sqrt(m_min / k);
+}
+
+void simulation::validate_settings() const {
+    require_positive("timestep", settings_.timestep);
+    require_positive("skin", settings_.skin);
+    if (settings_.threads < 1) reject("threads", "must be at least 1", std::to_string(settings_.threads));
+    const double limit = timestep_limit();
+    if (settings_.timestep > limit && !settings_.allow_unstable_timestep)
+        reject("timestep",
+               "must not exceed the stability limit " + format(limit) + " s (" +
+                   format(stability_timestep_factor) + " sqrt(m_min/k_n))",
+               format(settings_.timestep));
+}
+
+void simulation::set_wall_velocity(int wall, double velocity) {
+    if (wall < 0 || wall > 5) reject("wall", "must be in 0..5", std::to_string(wall));
+    require_finite("wall velocity[" + std::to_string(wall) + "]", velocity);
+    walls_.velocity[wall] = velocity;
+}
+
+void simulation::set_contact_law(const contact_law& law) {
+    validate_law(law);
+    law_ = law;
+    k_ = effective_contact(law);
+    validate_settings();
+}
+
+void simulation::set_radius_scale(double scale) {
+    require_positive("radius scale", scale);
+    radius_scale_ = scale;
+    for (std::size_t i = 0; i < radius_.size(); ++i) {
+        radius_[i] = scale * reference_radius_[i];
+        mass_[i] = mass_of(radius_[i], law_.density);
+        inv_mass_[i] = 1.0 / mass_[i];
+        inv_inertia_[i] = 1.0 / (0.4 * mass_[i] * radius_[i] * radius_[i]);
+    }
+    // Smaller spheres are lighter and lower the stable timestep.
+    if (!ax_.empty()) validate_settings();
+}
+
+void simulation::zero_velocities() {
+    std::fill(vx_.begin(), vx_.end(), 0.0), std::fill(vy_.begin(), vy_.end(), 0.0);
+    std::fill(vz_.begin(), vz_.end(), 0.0), std::fill(wx_.begin(), wx_.end(), 0.0);
+    std::fill(wy_.begin(), wy_.end(), 0.0), std::fill(wz_.begin(), wz_.end(), 0.0);
+}
+
+void simulation::set_crushing(const std::vector<double>& strength_by_id, double margin) {
+    require_non_negative("crush margin", margin);
+    for (std::size_t i = 0; i < size(); ++i) {
+        if (id_[i] >= static_cast<std::int64_t>(strength_by_id.size()))
+            reject("strengths", "must give a strength for every particle id (largest id " +
+                                    std::to_string(*std::max_element(id_.begin(), id_.end())) + ")",
+                   std::to_string(strength_by_id.size()) + " values");
+        const double s = strength_by_id[static_cast<std::size_t>(id_[i])];
+        if (std::isnan(s) || !(s > 0))
+            reject("strength of particle " + std::to_string(id_[i]), "must be positive", format(s));
+        strength_[i] = s;
+    }
+    crush_margin_ = margin;
+    crushing_enabled_ = true;
+}
+
+std::vector<crush_event> simulation::take_crush_events() {
+    std::vector<crush_event> out;
+    out.swap(pending_events_);
+    return out;
+}
+
+bool simulation::in_crush_zone(std::size_t i) const {
+    return z_[i] - walls_.position[z_min] > crush_margin_ &&
+           walls_.position[z_max] - z_[i] > crush_margin_;
+}
+
+// ---------------------------------------------------------------------------
+// neighbour list
+
+namespace {
+std::vector<keyed_shear> collect_history(const std::vector<std::uint32_t>& first,
+                                         const std::vector<std::uint32_t>& js,
+                                         const std::vector<std::int64_t>& ids,
+                                         const std::vector<double>& hist_flat) {
+    std::vector<keyed_shear> out;
+    const std::size_t n = first.empty() ? 0 : first.size() - 1;
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
+            const double* s = &hist_flat[3 * p];
+            if (s[0] == 0 && s[1] == 0 && s[2] == 0) continue;
+            const std::uint32_t j = js[p];
+            const double orient = ids[i] < ids[j] ? 1.0 : -1.0;
+            out.push_back({pair_key(ids[i], ids[j]), {orient * s[0], orient * s[1], orient * s[2]}});
+        }
+    std::sort(out.begin(), out.end(),
+              [](const keyed_shear& a, const keyed_shear& b) { return a.key < b.key; });
+    return out;
+}
+}  // namespace
+
+void simulation::build_neighbour_list() {
+    static_assert(sizeof(pair_history) == 3 * sizeof(double), "pair_history is three doubles");
+    std::vector<double> flat(3 * history_.size());
+    for (std::size_t p = 0; p < history_.size(); ++p)
+        for (int a = 0; a < 3; ++a) flat[3 * p + a] = history_[p].s[a];
+    const std::vector<keyed_shear> saved = collect_history(pair_first_, pair_j_, id_, flat);
+
+    const std::size_t n = size();
+    const double r_max = *std::max_element(radius_.begin(), radius_.end());
+    const double cell = 2 * r_max + settings_.skin;
+    std::array<int, 3> cells{};
+    std::array<double, 3> lo{};
+    const std::vector<double>* coord[3] = {&x_, &y_, &z_};
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = walls_.position[2 * a];
+        const double length = walls_.position[2 * a + 1] - lo[a];
+        cells[a] = std::max(1, static_cast<int>(std::floor(length / cell)));
+    }
+    std::array<double, 3> inv_cell{};
+    for (int a = 0; a < 3; ++a)
+        inv_cell[a] = cells[a] / (walls_.position[2 * a + 1] - walls_.position[2 * a]);
+    auto cell_of = [&](std::size_t i, int a) {
+        // Spheres may overlap a wall slightly, so a centre can sit a hair
+        // outside the grid; they belong to the boundary cell.
+        const int c = static_cast<int>(std::floor(((*coord[a])[i] - lo[a]) * inv_cell[a]));
+        return std::min(std::max(c, 0), cells[a] - 1);
+    };
+    const std::size_t total_cells = static_cast<std::size_t>(cells[0]) * cells[1] * cells[2];
+    std::vector<std::uint32_t> cell_index(n), cell_start(total_cells + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        cell_index[i] = static_cast<std::uint32_t>(
+            (static_cast<std::size_t>(cell_of(i, 2)) * cells[1] + cell_of(i, 1)) * cells[0] + cell_of(i, 0));
+        ++cell_start[cell_index[i] + 1];
+    }
+    for (std::size_t c = 0; c < total_cells; ++c) cell_start[c + 1] += cell_start[c];
+
+    // Sort particles by cell (counting sort, stable) so neighbours are close
+    // in memory.
+    std::vector<std::uint32_t> order(n);
+    {
+        std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) order[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+    }
+    permute(id_, order);
+    permute(reference_radius_, order), permute(radius_, order), permute(mass_, order);
+    permute(inv_mass_, order), permute(inv_inertia_, order);
+    permute(x_, order), permute(y_, order), permute(z_, order);
+    permute(vx_, order), permute(vy_, order), permute(vz_, order);
+    permute(wx_, order), permute(wy_, order), permute(wz_, order);
+    if (!ax_.empty()) {
+        permute(ax_, order), permute(ay_, order), permute(az_, order);
+        permute(alx_, order), permute(aly_, order), permute(alz_, order);
+        permute(max_normal_force_, order), permute(strength_, order);
+    }
+    permute(cell_index, order);
+
+    pair_first_.assign(n + 1, 0);
+    pair_j_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        const int cx = static_cast<int>(cell_index[i] % cells[0]);
+        const int cy = static_cast<int>((cell_index[i] / cells[0]) % cells[1]);
+        const int cz = static_cast<int>(cell_index[i] / (static_cast<std::size_t>(cells[0]) * cells[1]));
+        for (int dz = -1; dz <= 1; ++dz) {
+            const int zc = cz + dz;
+            if (zc < 0 || zc >= cells[2]) continue;
+            for (int dy = -1; dy <= 1; ++dy) {
+                const int yc = cy + dy;
+                if (yc < 0 || yc >= cells[1]) continue;
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int xc = cx + dx;
+                    if (xc < 0 || xc >= cells[0]) continue;
+                    const std::size_t c = (static_cast<std::size_t>(zc) * cells[1] + yc) * cells[0] + xc;
+                    for (std::uint32_t j = cell_start[c]; j < cell_start[c + 1]; ++j) {
+                        if (j <= i) continue;
+                        const double ddx = x_[j] - x_[i], ddy = y_[j] - y_[i], ddz = z_[j] - z_[i];
+                        const double reach = radius_[i] + radius_[j] + settings_.skin;
+                        if (ddx * ddx + ddy * ddy + ddz * ddz < reach * reach) pair_j_.push_back(j);
+                    }
+                }
+            }
+        }
+        // Ascending j inside a row keeps the memory walk forward.
+        std::sort(pair_j_.begin() + pair_first_[i], pair_j_.end());
+        pair_first_[i + 1] = static_cast<std::uint32_t>(pair_j_.size());
+    }
+
+    const std::size_t pairs = pair_j_.size();
+    j_first_.assign(n + 1, 0);
+    for (std::size_t p = 0; p < pairs; ++p) ++j_first_[pair_j_[p] + 1];
+    for (std::size_t i = 0; i < n; ++i) j_first_[i + 1] += j_first_[i];
+    j_pairs_.resize(pairs);
+    {
+        std::vector<std::uint32_t> fill(j_first_.begin(), j_first_.end() - 1);
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p)
+                j_pairs_[fill[pair_j_[p]]++] = p;
+    }
+
+    history_.assign(pairs, pair_history{{0, 0, 0}});
+    result_.assign(pairs, pair_result{0, 0, 0, 0, 0, 0, 0, 0});
+    if (!saved.empty())
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+                const std::uint32_t j = pair_j_[p];
+                const std::uint64_t key = pair_key(id_[i], id_[j]);
+                const auto it = std::lower_bound(
+                    saved.begin(), saved.end(), key,
+                    [](const keyed_shear& a, std::uint64_t k) { return a.key < k; });
+                if (it == saved.end() || it->key != key) continue;
+                const double orient = id_[i] < id_[j] ? 1.0 : -1.0;
+                for (int a = 0; a < 3; ++a) history_[p].s[a] = orient * it->s[a];
+            }
+
+    x0_ = x_, y0_ = y_, z0_ = z_;
+    radius_scale_at_build_ = radius_scale_;
+    ++builds_;
+}
+
+// ---------------------------------------------------------------------------
+// forces
+
+double simulation::wall_normal_force(std::size_t i, int wall) const {
+    const int axis = wall / 2;
+    const double c = axis == 0 ? x_[i] : (axis == 1 ? y_[i] : z_[i]);
+    const double v = axis == 0 ? vx_[i] : (axis == 1 ? vy_[i] : vz_[i]);
+    const bool low = (wall % 2) == 0;
+    const double gap = low ? c - walls_.position[wall] : walls_.position[wall] - c;
+    const double overlap = radius_[i] - gap;
+    if (overlap <= 0) return 0.0;
+    const double approach = low ? walls_.velocity[wall] - v : v - walls_.velocity[wall];
+    return k_.wall_normal * overlap + mass_[i] * k_.viscous_normal_rate * approach;
+}
+
+void simulation::gather(std::size_t i, double f[3], double t[3], double& max_normal) const {
+    double fx = 0, fy = 0, fz = 0, cx = 0, cy = 0, cz = 0, fmax = 0;
+    for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+        const pair_result& r = result_[p];
+        if (!r.in_contact) continue;
+        fx += r.fx, fy += r.fy, fz += r.fz;
+        cx += r.cx, cy += r.cy, cz += r.cz;
+        fmax = std::max(fmax, r.normal);
+    }
+    for (std::uint32_t k = j_first_[i]; k < j_first_[i + 1]; ++k) {
+        const pair_result& r = result_[j_pairs_[k]];
+        if (!r.in_contact) continue;
+        fx -= r.fx, fy -= r.fy, fz -= r.fz;
+        cx += r.cx, cy += r.cy, cz += r.cz;
+        fmax = std::max(fmax, r.normal);
+    }
+    double* fa[3] = {&fx, &fy, &fz};
+    for (int w = 0; w < 6; ++w) {
+        const double fn = wall_normal_force(i, w);
+        if (fn == 0.0) continue;
+        *fa[w / 2] += (w % 2 == 0) ? fn : -fn;
+        fmax = std::max(fmax, fn);
+    }
+    f[0] = fx, f[1] = fy, f[2] = fz;
+    t[0] = radius_[i] * cx, t[1] = radius_[i] * cy, t[2] = radius_[i] * cz;
+    max_normal = fmax;
+}
+
+void simulation::compute_forces(double shear_dt) {
+    const std::size_t n = size();
+    const effective_contact k = k_;
+    const bool viscous = law_.damping == damping_mode::viscous;
+    const double alpha = law_.damping == damping_mode::local ? law_.local_damping : 0.0;
+    int too_deep = 0;
+    const long long count = static_cast<long long>(n);
+#pragma omp parallel num_threads(settings_.threads)
+    {
+#pragma omp for schedule(static) reduction(max : too_deep)
+        for (long long ii = 0; ii < count; ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            const double xi = x_[i], yi = y_[i], zi = z_[i], ri = radius_[i];
+            for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+                const std::uint32_t j = pair_j_[p];
+                const double dx = x_[j] - xi, dy = y_[j] - yi, dz = z_[j] - zi;
+                const double rj = radius_[j];
+                const double rsum = ri + rj;
+                const double d2 = dx * dx + dy * dy + dz * dz;
+                pair_result& out = result_[p];
+                if (d2 >= rsum * rsum) {
+                    out.in_contact = 0;
+                    // A contact that opens forgets its shear spring.
+                    double* s = history_[p].s;
+                    if (s[0] != 0 || s[1] != 0 || s[2] != 0) s[0] = s[1] = s[2] = 0;
+                    continue;
+                }
+                const double dist = std::sqrt(d2);
+                const double inv = 1.0 / dist;
+                contact_kinematics c;
+                c.nx = dx * inv, c.ny = dy * inv, c.nz = dz * inv;
+                c.overlap = rsum - dist;
+                if (c.overlap > diverged_overlap_ratio * std::min(ri, rj)) too_deep = 1;
+                const double sx = ri * wx_[i] + rj * wx_[j];
+                const double sy = ri * wy_[i] + rj * wy_[j];
+                const double sz = ri * wz_[i] + rj * wz_[j];
+                c.vx = vx_[j] - vx_[i] - (sy * c.nz - sz * c.ny);
+                c.vy = vy_[j] - vy_[i] - (sz * c.nx - sx * c.nz);
+                c.vz = vz_[j] - vz_[i] - (sx * c.ny - sy * c.nx);
+                c.reduced_mass = viscous ? mass_[i] * mass_[j] / (mass_[i] + mass_[j]) : 0.0;
+                c.dt = shear_dt;
+                const contact_force f = ball_contact(k, c, history_[p].s);
+                out.fx = f.fx, out.fy = f.fy, out.fz = f.fz;
+                out.cx = f.cx, out.cy = f.cy, out.cz = f.cz;
+                out.normal = f.normal;
+                out.in_contact = 1;
+            }
+        }
+#pragma omp for schedule(static)
+        for (long long ii = 0; ii < count; ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            double f[3], t[3];
+            gather(i, f, t, max_normal_force_[i]);
+            if (alpha > 0) {
+                const double v[3] = {vx_[i], vy_[i], vz_[i]};
+                const double w[3] = {wx_[i], wy_[i], wz_[i]};
+                for (int a = 0; a < 3; ++a) {
+                    f[a] -= alpha * std::fabs(f[a]) * sign(v[a]);
+                    t[a] -= alpha * std::fabs(t[a]) * sign(w[a]);
+                }
+            }
+            ax_[i] = f[0] * inv_mass_[i], ay_[i] = f[1] * inv_mass_[i], az_[i] = f[2] * inv_mass_[i];
+            alx_[i] = t[0] * inv_inertia_[i], aly_[i] = t[1] * inv_inertia_[i];
+            alz_[i] = t[2] * inv_inertia_[i];
+        }
+    }
+    if (too_deep) {
+        double worst = 0;
+        std::size_t wi = 0, wj = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+                const std::uint32_t j = pair_j_[p];
+                const double d = std::sqrt((x_[j] - x_[i]) * (x_[j] - x_[i]) + (y_[j] - y_[i]) * (y_[j] - y_[i]) +
+                                           (z_[j] - z_[i]) * (z_[j] - z_[i]));
+                const double ratio = (radius_[i] + radius_[j] - d) / std::min(radius_[i], radius_[j]);
+                if (ratio > worst) worst = ratio, wi = i, wj = j;
+            }
+        std::ostringstream msg;
+        msg << "crushprob-dem: run diverged at step " << steps_ << ": overlap of particles " << id_[wi]
+            << " and " << id_[wj] << " is " << worst << " of the smaller radius (limit "
+            << diverged_overlap_ratio << "); timestep " << dt_ << " s against the stability limit "
+            << timestep_limit() << " s: reduce the timestep or the loading rate";
+        throw simulation_diverged(msg.str());
+    }
+}
+
+void simulation::check_finite_or_throw() const {
+    const std::size_t n = size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const double values[] = {x_[i], y_[i], z_[i], vx_[i], vy_[i], vz_[i], wx_[i], wy_[i], wz_[i],
+                                 ax_[i], ay_[i], az_[i], alx_[i], aly_[i], alz_[i]};
+        for (double v : values)
+            if (!std::isfinite(v)) {
+                std::ostringstream msg;
+                msg << "crushprob-dem: run diverged at step " << steps_ << ": particle " << id_[i]
+                    << " has a non-finite position, velocity or acceleration (position " << x_[i] << ", "
+                    << y_[i] << ", " << z_[i] << "; velocity " << vx_[i] << ", " << vy_[i] << ", " << vz_[i]
+                    << "); timestep " << dt_ << " s against the stability limit " << timestep_limit()
+                    << " s";
+                throw simulation_diverged(msg.str());
+            }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// time stepping
+
+void simulation::step() {
+    const std::size_t n = size();
+    const double dt = dt_, half = 0.5 * dt_;
+    double max_d2 = 0;
+    const long long count = static_cast<long long>(n);
+    int non_finite = 0;
+#pragma omp parallel for num_threads(settings_.threads) schedule(static) reduction(max : max_d2, non_finite)
+    for (long long ii = 0; ii < count; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        vx_[i] += half * ax_[i], vy_[i] += half * ay_[i], vz_[i] += half * az_[i];
+        wx_[i] += half * alx_[i], wy_[i] += half * aly_[i], wz_[i] += half * alz_[i];
+        x_[i] += dt * vx_[i], y_[i] += dt * vy_[i], z_[i] += dt * vz_[i];
+        const double dx = x_[i] - x0_[i], dy = y_[i] - y0_[i], dz = z_[i] - z0_[i];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (!(d2 <= max_d2)) max_d2 = d2;  // also catches NaN
+        if (!std::isfinite(d2)) non_finite = 1;
+    }
+    if (non_finite) check_finite_or_throw();
+    for (int w = 0; w < 6; ++w) walls_.position[w] += dt * walls_.velocity[w];
+    ++steps_;
+
+    const double growth = 2 * (radius_scale_ - radius_scale_at_build_) * max_reference_radius_;
+    if (2 * std::sqrt(max_d2) + std::max(growth, 0.0) > settings_.skin) build_neighbour_list();
+    compute_forces(dt);
+    if (crushing_enabled_) handle_crushing();
+
+#pragma omp parallel for num_threads(settings_.threads) schedule(static) reduction(max : non_finite)
+    for (long long ii = 0; ii < count; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        vx_[i] += half * ax_[i], vy_[i] += half * ay_[i], vz_[i] += half * az_[i];
+        wx_[i] += half * alx_[i], wy_[i] += half * aly_[i], wz_[i] += half * alz_[i];
+        if (!std::isfinite(vx_[i] + vy_[i] + vz_[i] + wx_[i] + wy_[i] + wz_[i])) non_finite = 1;
+    }
+    if (non_finite) check_finite_or_throw();
+}
+
+void simulation::run(std::int64_t steps) {
+    for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+void simulation::handle_crushing() {
+    std::vector<std::size_t> crushed;
+    for (std::size_t i = 0; i < size(); ++i)
+        if (max_normal_force_[i] >= strength_[i] && in_crush_zone(i)) crushed.push_back(i);
+    if (crushed.empty()) return;
+    const double mean_before = mean_max_force_active();
+    for (std::size_t i : crushed)
+        pending_events_.push_back({steps_, id_[i], radius_[i], max_normal_force_[i], strength_[i], mean_before});
+    crushed_total_ += static_cast<std::int64_t>(crushed.size());
+    remove_particles(crushed);
+    // The neighbours lose the crushed particle's contacts within this step;
+    // forces are re-evaluated without advancing the shear springs again.
+    compute_forces(0.0);
+}
+
+void simulation::remove_particles(const std::vector<std::size_t>& indices) {
+    if (indices.size() >= size())
+        throw simulation_diverged("crushprob-dem: every particle crushed at step " + std::to_string(steps_));
+    std::vector<std::uint8_t> keep(size(), 1);
+    for (std::size_t i : indices) keep[i] = 0;
+    // Keep the shear springs of surviving contacts: rebuild from a list whose
+    // history was copied into a particle-independent form first.
+    std::vector<std::uint32_t> old_first = pair_first_, old_j = pair_j_;
+    std::vector<std::int64_t> old_id = id_;
+    keep_only(id_, keep);
+    keep_only(reference_radius_, keep), keep_only(radius_, keep), keep_only(mass_, keep);
+    keep_only(inv_mass_, keep), keep_only(inv_inertia_, keep);
+    keep_only(x_, keep), keep_only(y_, keep), keep_only(z_, keep);
+    keep_only(vx_, keep), keep_only(vy_, keep), keep_only(vz_, keep);
+    keep_only(wx_, keep), keep_only(wy_, keep), keep_only(wz_, keep);
+    keep_only(ax_, keep), keep_only(ay_, keep), keep_only(az_, keep);
+    keep_only(alx_, keep), keep_only(aly_, keep), keep_only(alz_, keep);
+    keep_only(max_normal_force_, keep), keep_only(strength_, keep);
+    keep_only(x0_, keep), keep_only(y0_, keep), keep_only(z0_, keep);
+    // Re-express the old list in new indices, dropping pairs of removed particles.
+    std::vector<std::uint32_t> new_index(keep.size(), 0);
+    std::uint32_t next = 0;
+    for (std::size_t i = 0; i < keep.size(); ++i)
+        if (keep[i]) new_index[i] = next++;
+    std::vector<std::uint32_t> first(size() + 1, 0), js;
+    std::vector<pair_history> hist;
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+        if (!keep[i]) continue;
+        for (std::uint32_t p = old_first[i]; p < old_first[i + 1]; ++p) {
+            if (!keep[old_j[p]]) continue;
+            js.push_back(new_index[old_j[p]]);
+            hist.push_back(history_[p]);
+        }
+        first[new_index[i] + 1] = static_cast<std::uint32_t>(js.size());
+    }
+    pair_first_.swap(first), pair_j_.swap(js), history_.swap(hist);
+    build_neighbour_list();
+}
+
+// ---------------------------------------------------------------------------
+// read-only diagnostics
+
+std::vector<particle_spec> simulation::particles() const {
+    std::vector<particle_spec> out(size());
+    for (std::size_t i = 0; i < size(); ++i)
+        out[i] = {id_[i], radius_[i], x_[i], y_[i], z_[i], vx_[i], vy_[i], vz_[i], wx_[i], wy_[i], wz_[i]};
+    return out;
+}
+
+double simulation::box_volume() const {
+    return (walls_.position[x_max] - walls_.position[x_min]) * (walls_.position[y_max] - walls_.position[y_min]) *
+           (walls_.position[z_max] - walls_.position[z_min]);
+}
+
+double simulation::wall_stress_axial() const {
+    double bottom = 0, top = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        bottom += wall_normal_force(i, z_min);
+        top += wall_normal_force(i, z_max);
+    }
+    const double area =
+        (walls_.position[x_max] - walls_.position[x_min]) * (walls_.position[y_max] - walls_.position[y_min]);
+    return 0.5 * (bottom + top) / area;
+}
+
+std::array<double, 9> simulation::love_weber_stress() const {
+    std::array<double, 9> s{};
+    for (std::size_t i = 0; i < size(); ++i) {
+        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+            const pair_result& r = result_[p];
+            if (!r.in_contact) continue;
+            const std::uint32_t j = pair_j_[p];
+            const double l[3] = {x_[j] - x_[i], y_[j] - y_[i], z_[j] - z_[i]};
+            const double f[3] = {r.fx, r.fy, r.fz};
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) s[3 * a + b] -= l[a] * f[b];
+        }
+        const double c[3] = {x_[i], y_[i], z_[i]};
+        for (int w = 0; w < 6; ++w) {
+            const double fn = wall_normal_force(i, w);
+            if (fn == 0.0) continue;
+            const int axis = w / 2;
+            const bool low = w % 2 == 0;
+            // arm from centre to the contact point on the wall, force on the particle
+            const double arm = walls_.position[w] - c[axis];
+            const double force = low ? fn : -fn;
+            s[3 * axis + axis] -= arm * force;
+        }
+    }
+    const double v = box_volume();
+    for (double& e : s) e /= v;
+    return s;
+}
+
+double simulation::mean_max_force_active() const {
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < size(); ++i)
+        if (in_crush_zone(i)) sum += max_normal_force_[i], ++count;
+    return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+std::size_t simulation::active_count() const {
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < size(); ++i) count += in_crush_zone(i) ? 1 : 0;
+    return count;
+}
+
+double simulation::coordination() const {
+    std::size_t contacts = 0;
+    for (const pair_result& r : result_) contacts += r.in_contact;
+    return 2.0 * static_cast<double>(contacts) / static_cast<double>(size());
+}
+
+double simulation::unbalanced_ratio() const {
+    double unbalanced = 0, normal = 0;
+    std::size_t contacts = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        double f[3], t[3], fmax;
+        gather(i, f, t, fmax);
+        unbalanced += std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    }
+    for (const pair_result& r : result_)
+        if (r.in_contact) normal += std::fabs(r.normal), ++contacts;
+    if (contacts == 0 || normal == 0) return 0.0;
+    return (unbalanced / static_cast<double>(size())) / (normal / static_cast<double>(contacts));
+}
+
+double simulation::max_overlap_ratio() const {
+    double worst = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+            const std::uint32_t j = pair_j_[p];
+            const double d = std::sqrt((x_[j] - x_[i]) * (x_[j] - x_[i]) + (y_[j] - y_[i]) * (y_[j] - y_[i]) +
+                                       (z_[j] - z_[i]) * (z_[j] - z_[i]));
+            worst = std::max(worst, (radius_[i] + radius_[j] - d) / std::min(radius_[i], radius_[j]));
+        }
+        const double c[3] = {x_[i], y_[i], z_[i]};
+        for (int w = 0; w < 6; ++w) {
+            const double gap = std::fabs(c[w / 2] - walls_.position[w]);
+            worst = std::max(worst, (radius_[i] - gap) / radius_[i]);
+        }
+    }
+    return worst;
+}
+
+double simulation::kinetic_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        e += 0.5 * mass_[i] * (vx_[i] * vx_[i] + vy_[i] * vy_[i] + vz_[i] * vz_[i]);
+        e += 0.5 / inv_inertia_[i] * (wx_[i] * wx_[i] + wy_[i] * wy_[i] + wz_[i] * wz_[i]);
+    }
+    return e;
+}
+
+double simulation::elastic_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+            if (!result_[p].in_contact) continue;
+            const std::uint32_t j = pair_j_[p];
+            const double d = std::sqrt((x_[j] - x_[i]) * (x_[j] - x_[i]) + (y_[j] - y_[i]) * (y_[j] - y_[i]) +
+                                       (z_[j] - z_[i]) * (z_[j] - z_[i]));
+            const double overlap = radius_[i] + radius_[j] - d;
+            const double* s = history_[p].s;
+            e += 0.5 * k_.ball_normal * overlap * overlap;
+            e += 0.5 * k_.ball_shear * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+        }
+        const double c[3] = {x_[i], y_[i], z_[i]};
+        for (int w = 0; w < 6; ++w) {
+            const double overlap = radius_[i] - std::fabs(c[w / 2] - walls_.position[w]);
+            if (overlap > 0) e += 0.5 * k_.wall_normal * overlap * overlap;
+        }
+    }
+    return e;
+}
+
+std::array<double, 3> simulation::momentum() const {
+    std::array<double, 3> p{};
+    for (std::size_t i = 0; i < size(); ++i) {
+        p[0] += mass_[i] * vx_[i], p[1] += mass_[i] * vy_[i], p[2] += mass_[i] * vz_[i];
+    }
+    return p;
+}
+
+std::vector<contact_record> simulation::contacts() const {
+    std::vector<contact_record> out;
+    for (std::size_t i = 0; i < size(); ++i) {
+        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+            const pair_result& r = result_[p];
+            if (!r.in_contact) continue;
+            const std::uint32_t j = pair_j_[p];
+            contact_record c;
+            c.i = id_[i], c.j = id_[j], c.wall = 0;
+            c.branch_x = x_[j] - x_[i], c.branch_y = y_[j] - y_[i], c.branch_z = z_[j] - z_[i];
+            const double d = std::sqrt(c.branch_x * c.branch_x + c.branch_y * c.branch_y + c.branch_z * c.branch_z);
+            const double n[3] = {c.branch_x / d, c.branch_y / d, c.branch_z / d};
+            c.overlap = radius_[i] + radius_[j] - d;
+            c.normal_force = r.normal;
+            const double t[3] = {r.fx + r.normal * n[0], r.fy + r.normal * n[1], r.fz + r.normal * n[2]};
+            c.tangential_force = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+            out.push_back(c);
+        }
+        const double centre[3] = {x_[i], y_[i], z_[i]};
+        for (int w = 0; w < 6; ++w) {
+            const double fn = wall_normal_force(i, w);
+            const double gap = std::fabs(centre[w / 2] - walls_.position[w]);
+            if (radius_[i] - gap <= 0) continue;
+            contact_record c;
+            c.i = id_[i], c.j = -1, c.wall = w + 1;
+            c.normal_force = fn;
+            c.overlap = radius_[i] - gap;
+            double* b[3] = {&c.branch_x, &c.branch_y, &c.branch_z};
+            *b[w / 2] = walls_.position[w] - centre[w / 2];
+            out.push_back(c);
+        }
+    }
+    return out;
+}
+
+}  // namespace crushprob::dem
