@@ -14,15 +14,20 @@ constexpr double pi = 3.14159265358979323846;
 // An overlap this large means the linear contact no longer describes what
 // happens; with the stable timestep and Table 1 it is never approached.
 constexpr double diverged_overlap_ratio = 0.5;
-// A sphere may start touching a wall (a prepared, loaded state) but not sunk
-// into it: more than this fraction of its radius is a configuration error.
-constexpr double max_initial_wall_overlap_ratio = 0.1;
+// A sphere may start pressed into a wall (a prepared, loaded state), but an
+// overlap the divergence check would flag is a configuration error.
+constexpr double max_initial_wall_overlap_ratio = diverged_overlap_ratio;
 
+// The shortest decimal that reads back as the same double, so messages show
+// 0.3 rather than 0.29999999999999999.
 std::string format(double value) {
-    std::ostringstream out;
-    out.precision(17);
-    out << value;
-    return out.str();
+    for (int digits = 6; digits <= 17; ++digits) {
+        std::ostringstream out;
+        out.precision(digits);
+        out << value;
+        if (!std::isfinite(value) || std::stod(out.str()) == value) return out.str();
+    }
+    return std::to_string(value);
 }
 
 [[noreturn]] void reject(const std::string& parameter, const std::string& requirement,
@@ -560,8 +565,10 @@ void simulation::step() {
     compute_forces(dt);
     if (crushing_enabled_) handle_crushing();
 
+    // Crushing may have removed particles.
+    const long long remaining = static_cast<long long>(size());
 #pragma omp parallel for num_threads(settings_.threads) schedule(static) reduction(max : non_finite)
-    for (long long ii = 0; ii < count; ++ii) {
+    for (long long ii = 0; ii < remaining; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         vx_[i] += half * ax_[i], vy_[i] += half * ay_[i], vz_[i] += half * az_[i];
         wx_[i] += half * alx_[i], wy_[i] += half * aly_[i], wz_[i] += half * alz_[i];

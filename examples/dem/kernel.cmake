@@ -1,0 +1,26 @@
+# The DEM kernel library, shared by the driver (examples/dem) and the tests
+# (tests/dem). The top-level project adds tests/ before examples/, so whichever
+# comes first defines the target; both find the packages its interface names.
+find_package(OpenMP)
+find_package(nlohmann_json 3 REQUIRED)
+if(NOT TARGET crushprob_dem_kernel)
+  set(_dem_dir ${CMAKE_CURRENT_LIST_DIR})
+  add_library(crushprob_dem_kernel STATIC
+    ${_dem_dir}/src/simulation.cpp
+    ${_dem_dir}/src/preparation.cpp
+    ${_dem_dir}/src/output.cpp
+    ${_dem_dir}/src/strength_draw.cpp)
+  target_include_directories(crushprob_dem_kernel PUBLIC ${_dem_dir}/include)
+  target_compile_features(crushprob_dem_kernel PUBLIC cxx_std_17)
+  target_link_libraries(crushprob_dem_kernel PUBLIC crushprob::crushprob
+                        PRIVATE crushprob_warnings nlohmann_json::nlohmann_json)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(crushprob_dem_kernel PUBLIC OpenMP::OpenMP_CXX)
+  endif()
+  # The force loop is the hot path: use the host's vector units only when
+  # asked, so binaries stay portable by default.
+  option(CRUSHPROB_DEM_NATIVE "Compile the DEM kernel with -march=native" OFF)
+  if(CRUSHPROB_DEM_NATIVE)
+    target_compile_options(crushprob_dem_kernel PRIVATE -march=native)
+  endif()
+endif()

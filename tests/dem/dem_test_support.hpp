@@ -1,0 +1,45 @@
+#ifndef CRUSHPROB_DEM_TEST_SUPPORT_HPP
+#define CRUSHPROB_DEM_TEST_SUPPORT_HPP
+
+#include "dem/preparation.hpp"
+#include "dem/simulation.hpp"
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+namespace dem_test {
+
+namespace dem = crushprob::dem;
+
+/// A box with all six walls at +-half_side around the origin, not moving.
+inline dem::box_walls cube(double half_side) {
+    dem::box_walls w;
+    w.position = {-half_side, half_side, -half_side, half_side, -half_side, half_side};
+    return w;
+}
+
+/// The paper's law with every dissipation switched off.
+inline dem::contact_law undamped_law() {
+    dem::contact_law law;
+    law.local_damping = 0.0;
+    return law;
+}
+
+/// A small jammed sample: radius expansion with friction 0.5 leaves it under
+/// a mean stress of order 1 MPa (see docs/dem.md).
+inline std::unique_ptr<dem::simulation> small_jammed_sample(std::size_t particles, double width,
+                                                            std::uint64_t seed = 7, int threads = 1) {
+    dem::preparation_settings prep;
+    prep.particles = particles;
+    prep.width = width;
+    prep.seed = seed;
+    prep.threads = threads;
+    prep.growth_steps = 10000;
+    prep.settle_steps_max = 10000;
+    return dem::prepare_sample(prep, nullptr);
+}
+
+}  // namespace dem_test
+
+#endif

@@ -1,0 +1,213 @@
+// Whole-system properties: conservation, determinism, history across
+// neighbour-list rebuilds, output that does not perturb, crushing, preparation.
+#include "dem_test_support.hpp"
+
+#include "dem/output.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <set>
+#include <string>
+
+namespace dem = crushprob::dem;
+using dem_test::cube;
+
+namespace {
+
+/// 5 x 5 x 5 spheres on a lattice with random velocities, far from the walls.
+std::vector<dem::particle_spec> gas_cluster(std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> unit(-1, 1), radius(1e-3, 1.5e-3);
+    std::vector<dem::particle_spec> p;
+    std::int64_t id = 0;
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j)
+            for (int k = 0; k < 5; ++k) {
+                dem::particle_spec s;
+                s.id = id++;
+                s.radius = radius(rng);
+                s.x = (i - 2) * 3.2e-3, s.y = (j - 2) * 3.2e-3, s.z = (k - 2) * 3.2e-3;
+                s.vx = 2 * unit(rng), s.vy = 2 * unit(rng), s.vz = 2 * unit(rng);
+                s.wx = 100 * unit(rng), s.wy = 100 * unit(rng), s.wz = 100 * unit(rng);
+                p.push_back(s);
+            }
+    return p;
+}
+
+bool same_state(const dem::simulation& a, const dem::simulation& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a.id(i) != b.id(i) || a.x(i) != b.x(i) || a.y(i) != b.y(i) || a.z(i) != b.z(i) || a.vx(i) != b.vx(i) ||
+            a.wz(i) != b.wz(i) || a.max_normal_force(i) != b.max_normal_force(i))
+            return false;
+    return true;
+}
+
+double total_tangential_force(const dem::simulation& sim) {
+    double sum = 0;
+    for (const auto& c : sim.contacts()) sum += c.tangential_force;
+    return sum;
+}
+
+}  // namespace
+
+TEST(System, MomentumIsConservedInAClosedBoxWithViscousContacts) {
+    dem::contact_law law;
+    law.damping = dem::damping_mode::viscous;
+    law.viscous_normal_rate = 2000;
+    law.viscous_tangential_rate = 1000;
+    dem::run_settings run;
+    run.timestep = 1e-7;
+    dem::simulation sim(gas_cluster(3), cube(0.05), law, run);
+    const auto p0 = sim.momentum();
+    double scale = 0;
+    for (std::size_t i = 0; i < sim.size(); ++i)
+        scale += sim.mass(i) * std::sqrt(sim.vx(i) * sim.vx(i) + sim.vy(i) * sim.vy(i) + sim.vz(i) * sim.vz(i));
+    std::size_t contacts_seen = 0;
+    for (int block = 0; block < 400; ++block) {
+        sim.run(20);
+        for (const auto& c : sim.contacts()) {
+            ASSERT_EQ(c.wall, 0) << "a sphere reached a wall; momentum is then not conserved";
+            ++contacts_seen;
+        }
+    }
+    ASSERT_GT(contacts_seen, 50u) << "the spheres must actually collide for this test to mean anything";
+    const auto p1 = sim.momentum();
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(p1[a], p0[a], 1e-12 * scale) << "component " << a;
+    for (std::size_t i = 0; i < sim.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(sim.x(i)) && std::isfinite(sim.vx(i)) && std::isfinite(sim.wx(i)));
+    }
+    EXPECT_LT(sim.kinetic_energy(), 0.99 * dem::simulation(gas_cluster(3), cube(0.05), law, run).kinetic_energy());
+}
+
+TEST(System, ResultsDoNotDependOnTheThreadCount) {
+    auto sample = dem_test::small_jammed_sample(400, 0.02, 5, 1);
+    dem::run_settings run;
+    run.timestep = sample->timestep();
+    run.threads = 1;
+    dem::simulation one(sample->particles(), sample->walls(), sample->law(), run);
+    run.threads = 2;
+    dem::simulation two(sample->particles(), sample->walls(), sample->law(), run);
+    for (auto* sim : {&one, &two}) {
+        sim->set_wall_velocity(dem::z_min, 0.2);
+        sim->set_wall_velocity(dem::z_max, -0.2);
+        sim->run(500);
+    }
+    ASSERT_GT(one.coordination(), 3.0);
+    EXPECT_TRUE(same_state(one, two));
+}
+
+TEST(System, ShearHistorySurvivesNeighbourListRebuilds) {
+    // The same loaded sample stepped with a skin that forces a rebuild (and
+    // a re-sort of the particles) almost every step, and with a normal skin.
+    auto sample = dem_test::small_jammed_sample(400, 0.02, 11);
+    const auto particles = sample->particles();
+    dem::run_settings often, rarely;
+    often.timestep = rarely.timestep = sample->timestep();
+    often.skin = 1e-9;
+    rarely.skin = 1e-4;
+    dem::simulation a(particles, sample->walls(), sample->law(), often);
+    dem::simulation b(particles, sample->walls(), sample->law(), rarely);
+    for (auto* sim : {&a, &b}) {
+        sim->set_wall_velocity(dem::z_min, 0.2);
+        sim->set_wall_velocity(dem::z_max, -0.2);
+        sim->run(300);
+    }
+    ASSERT_GT(a.neighbour_list_builds(), b.neighbour_list_builds() + 100);
+    const double ta = total_tangential_force(a), tb = total_tangential_force(b);
+    ASSERT_GT(tb, 0.0);
+    // Losing the springs at each rebuild would reset them to one step's
+    // increment; kept, the two runs differ only by summation order.
+    EXPECT_NEAR(ta, tb, 1e-6 * tb);
+    EXPECT_NEAR(a.wall_stress_axial(), b.wall_stress_axial(), 1e-6 * b.wall_stress_axial());
+}
+
+TEST(System, WritingOutputDoesNotChangeTheRun) {
+    auto sample = dem_test::small_jammed_sample(300, 0.018, 13);
+    const auto particles = sample->particles();
+    dem::run_settings run;
+    run.timestep = sample->timestep();
+    dem::simulation quiet(particles, sample->walls(), sample->law(), run);
+    dem::simulation noisy(particles, sample->walls(), sample->law(), run);
+    const std::string dir = ::testing::TempDir();
+    for (auto* sim : {&quiet, &noisy}) {
+        sim->set_wall_velocity(dem::z_min, 0.2);
+        sim->set_wall_velocity(dem::z_max, -0.2);
+    }
+    for (int n = 0; n < 500; ++n) {
+        quiet.step();
+        noisy.step();
+        if (n % 50 == 0) {
+            dem::write_particles_csv(noisy, dir + "/dem_particles.csv");
+            dem::write_contacts_csv(noisy, dir + "/dem_contacts.csv");
+            (void)noisy.love_weber_stress();
+            (void)noisy.unbalanced_ratio();
+            (void)noisy.elastic_energy();
+        }
+    }
+    EXPECT_TRUE(same_state(quiet, noisy));
+    std::remove((dir + "/dem_particles.csv").c_str());
+    std::remove((dir + "/dem_contacts.csv").c_str());
+}
+
+TEST(System, ParticlesReachingTheirStrengthInTheZoneAreRemovedAtOnce) {
+    auto sim = dem_test::small_jammed_sample(600, 0.022, 17);
+    const double margin = 9e-3;
+    // Strength: just below the largest force in the zone, so a few particles
+    // crush in the next step; particles outside the zone above that force
+    // must survive.
+    double threshold = 0;
+    std::set<std::int64_t> strong_outside;
+    sim->set_crushing(std::vector<double>(sim->size(), std::numeric_limits<double>::infinity()), margin);
+    std::vector<double> zone_forces;
+    for (std::size_t i = 0; i < sim->size(); ++i)
+        if (sim->in_crush_zone(i)) zone_forces.push_back(sim->max_normal_force(i));
+    std::sort(zone_forces.begin(), zone_forces.end());
+    ASSERT_GT(zone_forces.size(), 20u);
+    threshold = zone_forces[zone_forces.size() - 4];
+    for (std::size_t i = 0; i < sim->size(); ++i)
+        if (!sim->in_crush_zone(i) && sim->max_normal_force(i) > threshold) strong_outside.insert(sim->id(i));
+    ASSERT_FALSE(strong_outside.empty()) << "the test needs strong particles outside the zone";
+
+    const std::size_t before = sim->size();
+    sim->set_crushing(std::vector<double>(before, threshold), margin);
+    sim->step();
+    const auto events = sim->take_crush_events();
+    ASSERT_GE(events.size(), 1u);
+    EXPECT_EQ(sim->size(), before - events.size());
+    EXPECT_EQ(sim->crushed_count(), static_cast<std::int64_t>(events.size()));
+    std::set<std::int64_t> remaining;
+    for (std::size_t i = 0; i < sim->size(); ++i) remaining.insert(sim->id(i));
+    for (const auto& e : events) {
+        EXPECT_GE(e.force, e.strength);
+        EXPECT_EQ(remaining.count(e.id), 0u) << "crushed particle " << e.id << " still present";
+        EXPECT_EQ(strong_outside.count(e.id), 0u) << "particle " << e.id << " crushed outside the zone";
+    }
+    for (std::int64_t id : strong_outside) EXPECT_EQ(remaining.count(id), 1u);
+    EXPECT_TRUE(sim->take_crush_events().empty());
+}
+
+TEST(Preparation, PorosityAndDeterminism) {
+    dem::preparation_settings prep;
+    prep.particles = 300;
+    prep.width = 0.018;
+    prep.growth_steps = 3000;
+    prep.settle_steps_max = 0;
+    prep.seed = 21;
+    auto a = dem::prepare_sample(prep, nullptr);
+    auto b = dem::prepare_sample(prep, nullptr);
+    prep.seed = 22;
+    auto c = dem::prepare_sample(prep, nullptr);
+    EXPECT_NEAR(dem::porosity(*a), 0.448, 0.005);
+    EXPECT_TRUE(same_state(*a, *b));
+    EXPECT_FALSE(same_state(*a, *c));
+    double r_min = 1, r_max = 0;
+    for (std::size_t i = 0; i < a->size(); ++i) r_min = std::min(r_min, a->radius(i)), r_max = std::max(r_max, a->radius(i));
+    EXPECT_GE(r_min, 1e-3 * (1 - 1e-12));
+    EXPECT_LE(r_max, 2e-3 * (1 + 1e-12));
+    EXPECT_GT(r_max - r_min, 0.9e-3);  // 300 uniform draws span most of [1, 2] mm
+}
