@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -34,6 +35,7 @@ struct options {
     int threads = 1;
     std::string prepared_file;
     std::string lammps_data;
+    std::string save_final;
     std::int64_t series_every = 500;
     double shortening_rate = 0.1;  // m/s, both walls together
     std::string damping = "local";
@@ -138,6 +140,12 @@ int run(const options& o) {
     dem::simulation& sim = *sim_ptr;
     describe(sim);
     if (!o.lammps_data.empty()) dem::write_lammps_data(sim, o.lammps_data);
+    if (o.bench_steps > 0 && !o.lammps_data.empty()) {
+        const auto& w = sim.walls().position;
+        std::cout.precision(17);
+        std::cout << "lammps: -var xhi " << w[dem::x_max] << " -var yhi " << w[dem::y_max] << " -var zlo " << w[dem::z_min]
+                  << " -var zhi " << w[dem::z_max] << " -var dt " << sim.timestep() << '\n';
+    }
 
     const double margin = o.crush_margin_diameters * mean_diameter(sim);
     std::vector<double> strengths(sim.size(), std::numeric_limits<double>::infinity());
@@ -153,13 +161,17 @@ int run(const options& o) {
     if (o.bench_steps > 0) {
         const double coordination_before = sim.coordination();
         const auto start = std::chrono::steady_clock::now();
+        const std::clock_t cpu_start = std::clock();
         sim.run(o.bench_steps);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const double rate = static_cast<double>(sim.size()) * static_cast<double>(o.bench_steps) / seconds;
+        const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+        const double atom_steps = static_cast<double>(sim.size()) * static_cast<double>(o.bench_steps);
+        const double rate = atom_steps / seconds;
         std::cout << "crushprob-dem bench: " << sim.size() << " atoms, " << o.bench_steps << " steps, " << o.threads
                   << " thread(s), dt " << sim.timestep() << " s, coordination " << coordination_before << " -> "
                   << sim.coordination() << ", neighbour pairs " << sim.neighbour_pairs() << ", " << seconds
-                  << " s, atom-steps/s " << rate << '\n';
+                  << " s wall, " << cpu_seconds << " s cpu, atom-steps/s " << rate << " (per cpu-second "
+                  << atom_steps / cpu_seconds << ")\n";
         return 0;
     }
 
@@ -231,6 +243,7 @@ int run(const options& o) {
     std::cerr << "compressed to strain " << strain_now() << " in " << seconds << " s ("
               << sim.steps_taken() - step0 << " steps), final axial stress " << sim.wall_stress_axial()
               << " Pa, crushed " << sim.crushed_count() << ", max overlap/radius " << sim.max_overlap_ratio() << '\n';
+    if (!o.save_final.empty()) dem::save_state(sim, o.save_final);
     if (next_snapshot < snapshots.size())
         std::cerr << "note: " << snapshots.size() - next_snapshot << " requested snapshot stress(es) never reached\n";
     return 0;
@@ -251,6 +264,7 @@ int main(int argc, char** argv) {
     app.add_option("--bench-steps", o.bench_steps, "run this many steps from the prepared state, print atom-steps/s");
     app.add_option("--threads", o.threads, "OpenMP threads");
     app.add_option("--prepared", o.prepared_file, "state file: loaded if it exists, else written after preparation");
+    app.add_option("--save-final", o.save_final, "write the state reached at --strain-max (e.g. for --bench-steps)");
     app.add_option("--lammps-data", o.lammps_data, "write the prepared sample as a LAMMPS data file");
     app.add_option("--series-every", o.series_every, "steps between rows of series.csv");
     app.add_option("--rate", o.shortening_rate, "total shortening rate of the two z walls [m/s]");

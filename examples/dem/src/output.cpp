@@ -88,11 +88,16 @@ void write_lammps_data(const simulation& sim, const std::string& path) {
     std::ofstream out = open_for_writing(path);
     out.precision(17);
     const box_walls& w = sim.walls();
-    out << "crushprob-dem prepared sample (atom_style sphere, units si)\n\n"
+    // The simulation box is padded: the walls are fixes in the deck, and a
+    // sphere pressed into a wall must not count as leaving the box.
+    const double pad = 0.005;
+    out << "crushprob-dem prepared sample (atom_style sphere, units si); walls at "
+        << w.position[x_min] << ' ' << w.position[x_max] << ' ' << w.position[y_min] << ' ' << w.position[y_max]
+        << ' ' << w.position[z_min] << ' ' << w.position[z_max] << "\n\n"
         << sim.size() << " atoms\n1 atom types\n\n"
-        << w.position[x_min] << ' ' << w.position[x_max] << " xlo xhi\n"
-        << w.position[y_min] << ' ' << w.position[y_max] << " ylo yhi\n"
-        << w.position[z_min] << ' ' << w.position[z_max] << " zlo zhi\n\nAtoms # sphere\n\n";
+        << w.position[x_min] - pad << ' ' << w.position[x_max] + pad << " xlo xhi\n"
+        << w.position[y_min] - pad << ' ' << w.position[y_max] + pad << " ylo yhi\n"
+        << w.position[z_min] - pad << ' ' << w.position[z_max] + pad << " zlo zhi\n\nAtoms # sphere\n\n";
     for (std::size_t i = 0; i < sim.size(); ++i)
         out << sim.id(i) + 1 << " 1 " << 2 * sim.radius(i) << ' ' << sim.law().density << ' ' << sim.x(i) << ' '
             << sim.y(i) << ' ' << sim.z(i) << '\n';

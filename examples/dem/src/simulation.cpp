@@ -405,30 +405,43 @@ double simulation::wall_normal_force(std::size_t i, int wall) const {
 }
 
 void simulation::gather(std::size_t i, double f[3], double t[3], double& max_normal) const {
+    // Raw pointers: the compiler cannot prove that the vectors' buffers do
+    // not alias each other and would otherwise reload them every iteration.
+    const pair_result* __restrict result = result_.data();
+    const std::uint32_t* __restrict j_pairs = j_pairs_.data();
     double fx = 0, fy = 0, fz = 0, cx = 0, cy = 0, cz = 0, fmax = 0;
-    for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
-        const pair_result& r = result_[p];
+    for (std::uint32_t p = pair_first_[i], end = pair_first_[i + 1]; p < end; ++p) {
+        const pair_result& r = result[p];
         if (!r.in_contact) continue;
         fx += r.fx, fy += r.fy, fz += r.fz;
         cx += r.cx, cy += r.cy, cz += r.cz;
         fmax = std::max(fmax, r.normal);
     }
-    for (std::uint32_t k = j_first_[i]; k < j_first_[i + 1]; ++k) {
-        const pair_result& r = result_[j_pairs_[k]];
+    for (std::uint32_t k = j_first_[i], end = j_first_[i + 1]; k < end; ++k) {
+        const pair_result& r = result[j_pairs[k]];
         if (!r.in_contact) continue;
         fx -= r.fx, fy -= r.fy, fz -= r.fz;
         cx += r.cx, cy += r.cy, cz += r.cz;
         fmax = std::max(fmax, r.normal);
     }
-    double* fa[3] = {&fx, &fy, &fz};
-    for (int w = 0; w < 6; ++w) {
-        const double fn = wall_normal_force(i, w);
-        if (fn == 0.0) continue;
-        *fa[w / 2] += (w % 2 == 0) ? fn : -fn;
-        fmax = std::max(fmax, fn);
+    // Walls: most particles touch none, so test the gap before anything else.
+    const double radius = radius_[i];
+    const double centre[3] = {x_[i], y_[i], z_[i]};
+    double* force[3] = {&fx, &fy, &fz};
+    for (int axis = 0; axis < 3; ++axis) {
+        if (centre[axis] - walls_.position[2 * axis] < radius) {
+            const double fn = wall_normal_force(i, 2 * axis);
+            *force[axis] += fn;
+            fmax = std::max(fmax, fn);
+        }
+        if (walls_.position[2 * axis + 1] - centre[axis] < radius) {
+            const double fn = wall_normal_force(i, 2 * axis + 1);
+            *force[axis] -= fn;
+            fmax = std::max(fmax, fn);
+        }
     }
     f[0] = fx, f[1] = fy, f[2] = fz;
-    t[0] = radius_[i] * cx, t[1] = radius_[i] * cy, t[2] = radius_[i] * cz;
+    t[0] = radius * cx, t[1] = radius * cy, t[2] = radius * cz;
     max_normal = fmax;
 }
 
@@ -439,24 +452,41 @@ void simulation::compute_forces(double shear_dt) {
     const double alpha = law_.damping == damping_mode::local ? law_.local_damping : 0.0;
     int too_deep = 0;
     const long long count = static_cast<long long>(n);
+    const double* __restrict x = x_.data();
+    const double* __restrict y = y_.data();
+    const double* __restrict z = z_.data();
+    const double* __restrict vx = vx_.data();
+    const double* __restrict vy = vy_.data();
+    const double* __restrict vz = vz_.data();
+    const double* __restrict wx = wx_.data();
+    const double* __restrict wy = wy_.data();
+    const double* __restrict wz = wz_.data();
+    const double* __restrict rad = radius_.data();
+    const double* __restrict mass = mass_.data();
+    const std::uint32_t* __restrict first = pair_first_.data();
+    const std::uint32_t* __restrict js = pair_j_.data();
+    pair_history* __restrict history = history_.data();
+    pair_result* __restrict result = result_.data();
 #pragma omp parallel num_threads(settings_.threads)
     {
 #pragma omp for schedule(static) reduction(max : too_deep)
         for (long long ii = 0; ii < count; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
-            const double xi = x_[i], yi = y_[i], zi = z_[i], ri = radius_[i];
-            for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
-                const std::uint32_t j = pair_j_[p];
-                const double dx = x_[j] - xi, dy = y_[j] - yi, dz = z_[j] - zi;
-                const double rj = radius_[j];
+            const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+            for (std::uint32_t p = first[i], end = first[i + 1]; p < end; ++p) {
+                const std::uint32_t j = js[p];
+                const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
+                const double rj = rad[j];
                 const double rsum = ri + rj;
                 const double d2 = dx * dx + dy * dy + dz * dz;
-                pair_result& out = result_[p];
+                pair_result& out = result[p];
                 if (d2 >= rsum * rsum) {
-                    out.in_contact = 0;
-                    // A contact that opens forgets its shear spring.
-                    double* s = history_[p].s;
+                    // A contact that opens forgets its shear spring. Test the
+                    // spring rather than the flag: after a rebuild the flags
+                    // are fresh but transferred springs are not.
+                    double* s = history[p].s;
                     if (s[0] != 0 || s[1] != 0 || s[2] != 0) s[0] = s[1] = s[2] = 0;
+                    if (out.in_contact) out.in_contact = 0;
                     continue;
                 }
                 const double dist = std::sqrt(d2);
@@ -465,15 +495,15 @@ void simulation::compute_forces(double shear_dt) {
                 c.nx = dx * inv, c.ny = dy * inv, c.nz = dz * inv;
                 c.overlap = rsum - dist;
                 if (c.overlap > diverged_overlap_ratio * std::min(ri, rj)) too_deep = 1;
-                const double sx = ri * wx_[i] + rj * wx_[j];
-                const double sy = ri * wy_[i] + rj * wy_[j];
-                const double sz = ri * wz_[i] + rj * wz_[j];
-                c.vx = vx_[j] - vx_[i] - (sy * c.nz - sz * c.ny);
-                c.vy = vy_[j] - vy_[i] - (sz * c.nx - sx * c.nz);
-                c.vz = vz_[j] - vz_[i] - (sx * c.ny - sy * c.nx);
-                c.reduced_mass = viscous ? mass_[i] * mass_[j] / (mass_[i] + mass_[j]) : 0.0;
+                const double sx = ri * wx[i] + rj * wx[j];
+                const double sy = ri * wy[i] + rj * wy[j];
+                const double sz = ri * wz[i] + rj * wz[j];
+                c.vx = vx[j] - vx[i] - (sy * c.nz - sz * c.ny);
+                c.vy = vy[j] - vy[i] - (sz * c.nx - sx * c.nz);
+                c.vz = vz[j] - vz[i] - (sx * c.ny - sy * c.nx);
+                c.reduced_mass = viscous ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
                 c.dt = shear_dt;
-                const contact_force f = ball_contact(k, c, history_[p].s);
+                const contact_force f = ball_contact(k, c, history[p].s);
                 out.fx = f.fx, out.fy = f.fy, out.fz = f.fz;
                 out.cx = f.cx, out.cy = f.cy, out.cz = f.cz;
                 out.normal = f.normal;
@@ -486,8 +516,8 @@ void simulation::compute_forces(double shear_dt) {
             double f[3], t[3];
             gather(i, f, t, max_normal_force_[i]);
             if (alpha > 0) {
-                const double v[3] = {vx_[i], vy_[i], vz_[i]};
-                const double w[3] = {wx_[i], wy_[i], wz_[i]};
+                const double v[3] = {vx[i], vy[i], vz[i]};
+                const double w[3] = {wx[i], wy[i], wz[i]};
                 for (int a = 0; a < 3; ++a) {
                     f[a] -= alpha * std::fabs(f[a]) * sign(v[a]);
                     t[a] -= alpha * std::fabs(t[a]) * sign(w[a]);

@@ -97,12 +97,23 @@ inline contact_force ball_contact(const effective_contact& k, const contact_kine
         sx -= sn * c.nx;
         sy -= sn * c.ny;
         sz -= sn * c.nz;
-        const double after = sx * sx + sy * sy + sz * sz;
-        if (after > 0.0) {
-            const double keep_length = std::sqrt(before / after);
+        const double lost = sn * sn;  // before - after
+        if (lost < 1e-4 * before) {
+            // The normal turns by a tiny angle per step: sqrt(before/after)
+            // = 1 + lost/(2 before) to within (lost/before)^2 < 1e-8 relative,
+            // and saves a square root and a division on the hot path.
+            const double keep_length = 1.0 + 0.5 * lost / before;
             sx *= keep_length;
             sy *= keep_length;
             sz *= keep_length;
+        } else {
+            const double after = sx * sx + sy * sy + sz * sz;
+            if (after > 0.0) {
+                const double keep_length = std::sqrt(before / after);
+                sx *= keep_length;
+                sy *= keep_length;
+                sz *= keep_length;
+            }
         }
     }
     sx += vtx * c.dt;
