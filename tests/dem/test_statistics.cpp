@@ -53,12 +53,19 @@ protected:
             while (sim->wall_stress_axial() < target && sim->steps_taken() < 400000) sim->run(100);
             level l;
             l.target_stress = target;
-            l.wall_stress = sim->wall_stress_axial();
-            l.love_weber_stress = sim->love_weber_stress()[8];
             l.unbalanced = sim->unbalanced_ratio();
             const double mean = sim->mean_max_force_active();
             for (std::size_t i = 0; i < sim->size(); ++i)
                 if (sim->in_crush_zone(i)) l.normalised_max_force.push_back(sim->max_normal_force(i) / mean);
+            // The two stresses agree for a packing in equilibrium; under
+            // loading, inertia makes them differ from sample to sample, so
+            // compare their averages over 20 samples (2000 steps, strain ~2e-3).
+            constexpr int samples = 20;
+            for (int k = 0; k < samples; ++k) {
+                l.wall_stress += sim->wall_stress_axial() / samples;
+                l.love_weber_stress += sim->love_weber_stress()[8] / samples;
+                sim->run(100);
+            }
             levels.push_back(l);
             double above_two = 0, excess1 = 0, tail1 = 0, excess2 = 0, tail2 = 0;
             for (double v : l.normalised_max_force) {
@@ -81,8 +88,9 @@ std::vector<level> Compression::levels;
 TEST_F(Compression, ReachesTheThreeStressLevels) {
     ASSERT_EQ(levels.size(), 3u);
     for (const level& l : levels) {
-        EXPECT_GE(l.wall_stress, l.target_stress);
-        EXPECT_LT(l.wall_stress, 1.1 * l.target_stress);
+        // Averaged over the 2000 steps after the level was first reached.
+        EXPECT_GT(l.wall_stress, l.target_stress);
+        EXPECT_LT(l.wall_stress, 1.25 * l.target_stress);
         EXPECT_GT(l.normalised_max_force.size(), 600u);
     }
 }

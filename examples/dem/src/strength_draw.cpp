@@ -2,12 +2,16 @@
 
 #include "dem/simulation.hpp"
 
+#include <crushprob/io/scene_file.hpp>
+#include <crushprob/strength/characteristic_stress.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <type_traits>
 
 namespace crushprob::dem {
 
@@ -24,32 +28,27 @@ std::string format(double v) {
     return out.str();
 }
 
-double number(const nlohmann::json& object, const char* key, const std::string& where) {
-    if (!object.contains(key) || !object[key].is_number())
-        reject(where + "." + key, "must be a number", object.contains(key) ? object[key].dump() : "nothing");
-    return object[key].get<double>();
-}
-
-// TEMPORARY: the library's crushprob/strength/power_law.hpp is not on main
-// yet (branch `models`); this inverse-cdf draw of h(Phi) = k Phi^e on
-// [min, max] goes once it lands.
-strength_draw power_law_strength(double k, double exponent, double min, double max) {
-    if (!(k > 0) || !std::isfinite(k)) reject("strength.k", "must be positive", format(k));
-    if (!std::isfinite(exponent)) reject("strength.exponent", "must be finite", format(exponent));
-    if (!(min > 0) || !std::isfinite(min)) reject("strength.min", "must be positive", format(min));
-    if (!(max > min) || !std::isfinite(max)) reject("strength.max", "must be finite and above min", format(max));
-    const double q = exponent + 1;
-    if (q == 0)
-        return [min, max](double, double u) { return min * std::pow(max / min, u); };
-    const double lo = std::pow(min, q), hi = std::pow(max, q);
-    return [lo, hi, q](double, double u) { return std::pow(lo + u * (hi - lo), 1 / q); };
+/// Any library strength model as a draw: the inverse cdf for a distribution
+/// (conditional on the radius when the model is), the value itself for a
+/// model that is deterministic given the radius.
+template <class Model>
+strength_draw as_draw(const Model& model) {
+    if constexpr (Model::dependence == strength_dependence::none)
+        return [model](double, double u) { return static_cast<double>(model.quantile(u)); };
+    else if constexpr (Model::dependence == strength_dependence::conditional_on_radius)
+        return [model](double radius, double u) { return static_cast<double>(model.quantile(u, radius)); };
+    else
+        return [model](double radius, double) { return static_cast<double>(model.strength(radius)); };
 }
 
 }  // namespace
 
 strength_draw characteristic_stress_strength(double sigma) {
-    if (!(sigma > 0) || !std::isfinite(sigma)) reject("stress", "must be positive and finite", format(sigma));
-    return [sigma](double radius, double) { return sigma * 4 * radius * radius; };
+    try {
+        return as_draw(crushprob::characteristic_stress_strength<double>(sigma));
+    } catch (const crushprob::invalid_parameter&) {
+        reject("--crush stress:", "must be a positive finite stress in Pa", format(sigma));
+    }
 }
 
 strength_draw strength_from_scene_file(const std::string& path) {
@@ -57,19 +56,20 @@ strength_draw strength_from_scene_file(const std::string& path) {
     if (!in) reject("--crush strength:", "must name a readable scene file", "'" + path + "'");
     nlohmann::json scene;
     try {
-        in >> scene;
+        scene = nlohmann::json::parse(in);
     } catch (const nlohmann::json::exception& e) {
         reject("--crush strength:" + path, "must be valid JSON", e.what());
     }
-    if (!scene.contains("strength") || !scene["strength"].is_object())
-        reject("strength", "must be an object in " + path, scene.contains("strength") ? scene["strength"].dump() : "nothing");
-    const nlohmann::json& s = scene["strength"];
-    const std::string type = s.value("type", "");
-    if (type == "power_law")
-        return power_law_strength(number(s, "k", "strength"), number(s, "exponent", "strength"),
-                                  number(s, "min", "strength"), number(s, "max", "strength"));
-    if (type == "characteristic_stress") return characteristic_stress_strength(number(s, "sigma", "strength"));
-    reject("strength.type", "must be power_law or characteristic_stress", "'" + type + "'");
+    if (!scene.is_object() || !scene.contains("strength"))
+        reject("--crush strength:" + path, "must contain a \"strength\" object", scene.dump().substr(0, 80));
+    // The kernel needs only the strength; the library's reader of that
+    // section checks every field (a force section is not required here).
+    try {
+        const io::any_strength model = io::detail::parse_strength(scene.at("strength"));
+        return std::visit([](const auto& m) { return as_draw(m); }, model);
+    } catch (const crushprob::invalid_parameter& e) {
+        throw invalid_configuration(path + ": " + e.what());
+    }
 }
 
 std::vector<double> draw_strengths(const strength_draw& draw, const std::vector<double>& radii, std::uint64_t seed) {
