@@ -10,3 +10,13 @@ add_executable(dem_tests
   test_strength.cpp)
 target_link_libraries(dem_tests PRIVATE crushprob_dem_kernel crushprob_warnings GTest::gtest GTest::gtest_main)
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS dem)
+
+# The driver end to end (needs the examples, which define crushprob-dem).
+if(CRUSHPROB_BUILD_EXAMPLES)
+  add_executable(dem_driver_tests test_driver.cpp)
+  target_link_libraries(dem_driver_tests PRIVATE crushprob_warnings GTest::gtest GTest::gtest_main)
+  target_compile_features(dem_driver_tests PRIVATE cxx_std_17)
+  target_compile_definitions(dem_driver_tests PRIVATE CRUSHPROB_DEM_DRIVER="$<TARGET_FILE:crushprob-dem>")
+  add_dependencies(dem_driver_tests crushprob-dem)
+  gtest_discover_tests(dem_driver_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS dem)
+endif()

@@ -1,0 +1,82 @@
+// crushprob-dem as a user runs it: a tiny sample end to end, the exact
+// column headers of issue 3, no non-finite number in any table.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef CRUSHPROB_DEM_DRIVER
+#error "CRUSHPROB_DEM_DRIVER must name the crushprob-dem executable"
+#endif
+
+namespace {
+
+std::vector<std::string> read_lines(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+void expect_all_finite(const std::vector<std::string>& lines, const std::string& file) {
+    for (std::size_t k = 1; k < lines.size(); ++k) {
+        std::stringstream row(lines[k]);
+        for (std::string cell; std::getline(row, cell, ',');) {
+            const double v = std::strtod(cell.c_str(), nullptr);
+            ASSERT_TRUE(std::isfinite(v)) << file << " line " << k + 1 << ": " << lines[k];
+        }
+    }
+}
+
+int run(const std::string& arguments) {
+    return std::system((std::string(CRUSHPROB_DEM_DRIVER) + " " + arguments + " 2> " +
+                        ::testing::TempDir() + "/dem_driver_stderr.txt")
+                           .c_str());
+}
+
+}  // namespace
+
+TEST(Driver, TinyCrushingRunWritesTheTablesOfTheIssue) {
+    const std::string out = ::testing::TempDir() + "/dem_driver_out";
+    std::filesystem::remove_all(out);
+    const int status = run("--particles 300 --width 0.018 --growth-steps 3000 --settle-steps 2000 --strain-max 0.01 "
+                           "--rate 0.5 --series-every 200 --crush stress:8e6 --crush-margin-diameters 1 "
+                           "--snapshots-at-stress 1,1e12 --out " + out);
+    ASSERT_EQ(status, 0);
+    const auto series = read_lines(out + "/series.csv");
+    ASSERT_GT(series.size(), 5u);
+    EXPECT_EQ(series[0],
+              "step,time_s,strain,stress_axial_Pa,stress_love_weber_Pa,F_mean_max_N,coordination,crushed,"
+              "crushed_fraction_active,unbalanced_ratio");
+    expect_all_finite(series, "series.csv");
+    const auto crushes = read_lines(out + "/crushes.csv");
+    ASSERT_GE(crushes.size(), 1u);
+    EXPECT_EQ(crushes[0], "step,strain,F_mean_max_N,id,radius_m,force_N,strength_N");
+    expect_all_finite(crushes, "crushes.csv");
+    const auto particles = read_lines(out + "/particles_1.csv");
+    ASSERT_GT(particles.size(), 250u);
+    EXPECT_EQ(particles[0], "id,radius_m,x_m,y_m,z_m,max_normal_force_N,active");
+    expect_all_finite(particles, "particles_1.csv");
+    const auto contacts = read_lines(out + "/contacts_1.csv");
+    ASSERT_GT(contacts.size(), 100u);
+    EXPECT_EQ(contacts[0], "i,j,normal_force_N,tangential_force_N,overlap_m,branch_x_m,branch_y_m,branch_z_m,wall");
+    expect_all_finite(contacts, "contacts_1.csv");
+    // 1e12 Pa is never reached: one snapshot only.
+    EXPECT_FALSE(std::filesystem::exists(out + "/particles_2.csv"));
+    std::filesystem::remove_all(out);
+}
+
+TEST(Driver, BadOptionsFailBeforeAnyStepNamingTheParameter) {
+    const std::string err = ::testing::TempDir() + "/dem_driver_stderr.txt";
+    EXPECT_NE(run("--particles 300 --width 0.018 --crush stress:abc --out " + ::testing::TempDir()), 0);
+    EXPECT_NE(read_lines(err).at(0).find("--crush"), std::string::npos);
+    EXPECT_NE(run("--particles 300 --width 0.018 --crush explode --out " + ::testing::TempDir()), 0);
+    EXPECT_NE(read_lines(err).at(0).find("'explode'"), std::string::npos);
+    EXPECT_NE(run("--particles 300 --width 0.018 --timestep-factor 0.5 --out " + ::testing::TempDir()), 0);
+    EXPECT_NE(read_lines(err).at(0).find("timestep"), std::string::npos);
+}
