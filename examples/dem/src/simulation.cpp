@@ -92,7 +92,9 @@ void keep_only(std::vector<T>& data, const std::vector<std::uint8_t>& keep) {
     data.resize(out);
 }
 
-double sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+// Branch-free: the sign of a velocity component is unpredictable, and six
+// mispredicted branches per particle per step showed in the profile.
+double sign(double v) { return static_cast<double>((v > 0) - (v < 0)); }
 
 }  // namespace
 
@@ -410,16 +412,15 @@ void simulation::gather(std::size_t i, double f[3], double t[3], double& max_nor
     const pair_result* __restrict result = result_.data();
     const std::uint32_t* __restrict j_pairs = j_pairs_.data();
     double fx = 0, fy = 0, fz = 0, cx = 0, cy = 0, cz = 0, fmax = 0;
+    // Open pairs hold zeros (see compute_forces), so no test is needed here.
     for (std::uint32_t p = pair_first_[i], end = pair_first_[i + 1]; p < end; ++p) {
         const pair_result& r = result[p];
-        if (!r.in_contact) continue;
         fx += r.fx, fy += r.fy, fz += r.fz;
         cx += r.cx, cy += r.cy, cz += r.cz;
         fmax = std::max(fmax, r.normal);
     }
     for (std::uint32_t k = j_first_[i], end = j_first_[i + 1]; k < end; ++k) {
         const pair_result& r = result[j_pairs[k]];
-        if (!r.in_contact) continue;
         fx -= r.fx, fy -= r.fy, fz -= r.fz;
         cx += r.cx, cy += r.cy, cz += r.cz;
         fmax = std::max(fmax, r.normal);
@@ -486,7 +487,9 @@ void simulation::compute_forces(double shear_dt) {
                     // are fresh but transferred springs are not.
                     double* s = history[p].s;
                     if (s[0] != 0 || s[1] != 0 || s[2] != 0) s[0] = s[1] = s[2] = 0;
-                    if (out.in_contact) out.in_contact = 0;
+                    // An open pair's slot holds zeros, so the gather sums it
+                    // without a (mispredicted) branch.
+                    if (out.in_contact) out = pair_result{0, 0, 0, 0, 0, 0, 0, 0};
                     continue;
                 }
                 const double dist = std::sqrt(d2);
