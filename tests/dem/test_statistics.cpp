@@ -85,26 +85,24 @@ std::vector<level> Compression::levels;
 
 }  // namespace
 
-TEST_F(Compression, ReachesTheThreeStressLevels) {
+// One test rather than four: ctest runs every test in its own process, so a
+// suite-level fixture (the 2000-sphere compression, the slow part) would run
+// once per test.
+TEST_F(Compression, StressMeasuresAgreeAndTheMaxForcePdfHasAnExponentialTail) {
     ASSERT_EQ(levels.size(), 3u);
+    // The three stress levels are reached.
     for (const level& l : levels) {
         // Averaged over the 2000 steps after the level was first reached.
         EXPECT_GT(l.wall_stress, l.target_stress);
         EXPECT_LT(l.wall_stress, 1.25 * l.target_stress);
         EXPECT_GT(l.normalised_max_force.size(), 600u);
     }
-}
-
-TEST_F(Compression, WallStressAgreesWithLoveWeberWithinFivePercent) {
-    ASSERT_EQ(levels.size(), 3u);
+    // Wall stress and Love–Weber stress agree within 5 %.
     for (const level& l : levels) {
         EXPECT_NEAR(l.love_weber_stress, l.wall_stress, 0.05 * l.wall_stress) << "at " << l.target_stress << " Pa";
         EXPECT_LT(l.unbalanced, 0.05) << "the comparison assumes near-equilibrium";
     }
-}
-
-TEST_F(Compression, MaxForcePdfHasAnExponentialTailAboveTwo) {
-    ASSERT_EQ(levels.size(), 3u);
+    // The normalised max-force pdf has a tail above f = 2 decaying exponentially.
     for (const level& l : levels) {
         const auto& f = l.normalised_max_force;
         const double n = static_cast<double>(f.size());
@@ -129,10 +127,7 @@ TEST_F(Compression, MaxForcePdfHasAnExponentialTailAboveTwo) {
         EXPECT_GT(rate, 1.2) << "at " << l.target_stress << " Pa";
         EXPECT_LT(rate, 4.5) << "at " << l.target_stress << " Pa";
     }
-}
-
-TEST_F(Compression, NormalisedPdfsCollapseAcrossStressLevels) {
-    ASSERT_EQ(levels.size(), 3u);
+    // The normalised pdfs at the three levels collapse.
     // Threshold 0.1: twice the 5 % critical value of independent samples of
     // ~1000 (1.36 sqrt(2/1000) = 0.061) would be 0.12; the three states are
     // one sample at three times, so they must do better than that.
