@@ -44,6 +44,26 @@ TEST(LammpsLocal, IteratesSnapshotsAndDropsNonTouchingPairs) {
     EXPECT_FALSE(reader.next_snapshot());
 }
 
+TEST(LammpsLocal, SkipsUnitsAndTimeItemsAndReadsBoxesWithoutFlags) {
+    // dump_modify units yes time yes, and the flagless BOX BOUNDS of old versions
+    const auto path = io_test::write_temp(
+        "units.dump",
+        "ITEM: UNITS\nsi\nITEM: TIME\n0.0125\nITEM: TIMESTEP\n42\nITEM: NUMBER OF ENTRIES\n1\n"
+        "ITEM: BOX BOUNDS\n0 1\n0 1\n0 2\n"
+        "ITEM: ENTRIES c_ids[1] c_ids[2] c_pair[1]\n7 8 3.5\n");
+    lammps_local_columns columns;
+    columns.tangential_vector = {"", "", ""};
+    lammps_local_reader reader(path, columns);
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.timestep(), 42);
+    EXPECT_FALSE(reader.box().periodic[2]);
+    EXPECT_DOUBLE_EQ(reader.box().upper[2], 2.0);
+    contact_record c;
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_EQ(c.i, 7);
+    EXPECT_DOUBLE_EQ(c.normal_force, 3.5);
+}
+
 TEST(LammpsLocal, RefusesColumnsWithoutAnyForce) {
     lammps_local_columns columns;
     columns.normal_force.clear();

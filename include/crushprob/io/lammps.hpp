@@ -191,11 +191,16 @@ public:
         radius_ = dump_.require_column(names_.radius);
         for (int a = 0; a < 3; ++a) position_[a] = dump_.require_column(names_.position[a]);
         wall_columns_.clear();
+        wall_names_.clear();
         for (const auto& wall : names_.walls) {
             std::array<std::size_t, 7> k{};
-            for (std::size_t c = 0; c < 7; ++c)
-                k[c] = dump_.require_column("f_" + wall.fix_id + "[" + std::to_string(c + 1) + "]");
+            std::array<std::string, 7> names;
+            for (std::size_t c = 0; c < 7; ++c) {
+                names[c] = "f_" + wall.fix_id + "[" + std::to_string(c + 1) + "]";
+                k[c] = dump_.require_column(names[c]);
+            }
             wall_columns_.push_back(k);
+            wall_names_.push_back(names);
         }
         first_line_.clear();
         return true;
@@ -223,12 +228,12 @@ public:
         wall_contacts_.clear();
         for (std::size_t w = 0; w < wall_columns_.size(); ++w) {
             const auto& k = wall_columns_[w];
-            const std::string prefix = "f_" + names_.walls[w].fix_id;
-            if (detail::parse_double(src, f[k[0]], prefix + "[1]") == 0) continue;
+            const auto& name = wall_names_[w];
+            if (detail::parse_double(src, f[k[0]], name[0]) == 0) continue;
             vector3 force{}, point{};
-            for (int a = 0; a < 3; ++a) {
-                force[a] = detail::parse_double(src, f[k[1 + a]], prefix + "[" + std::to_string(2 + a) + "]");
-                point[a] = detail::parse_double(src, f[k[4 + a]], prefix + "[" + std::to_string(5 + a) + "]");
+            for (std::size_t a = 0; a < 3; ++a) {
+                force[a] = detail::parse_double(src, f[k[1 + a]], name[1 + a]);
+                point[a] = detail::parse_double(src, f[k[4 + a]], name[4 + a]);
             }
             contact_record c;
             c.i = out.id;
@@ -269,6 +274,7 @@ private:
     std::size_t id_ = 0, radius_ = 0;
     std::array<std::size_t, 3> position_{};
     std::vector<std::array<std::size_t, 7>> wall_columns_;
+    std::vector<std::array<std::string, 7>> wall_names_;
     std::vector<contact_record> wall_contacts_;
     std::unordered_map<particle_id, std::size_t> first_line_;
 };

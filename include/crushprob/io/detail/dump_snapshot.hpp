@@ -4,6 +4,7 @@
 /// \file
 /// The snapshot framing shared by LAMMPS and LIGGGHTS text dumps:
 ///
+///     [ITEM: UNITS / ITEM: TIME and their values, skipped]
 ///     ITEM: TIMESTEP
 ///     <step>
 ///     ITEM: NUMBER OF ENTRIES        (or NUMBER OF ATOMS)
@@ -45,6 +46,13 @@ public:
         }
         std::string_view line;
         if (!source_.next(line)) return false;
+        // dump_modify units/time yes put these items first; they describe
+        // the snapshot and carry no data the readers need.
+        while (line == "ITEM: UNITS" || line == "ITEM: TIME") {
+            const std::string item(line);
+            if (!source_.next(line)) fail_eof("the value of '" + item + "'");
+            if (!source_.next(line)) fail_eof("ITEM: TIMESTEP");
+        }
         expect_item(line, "ITEM: TIMESTEP");
         timestep_ = read_count_line("timestep");
         if (!source_.next(line)) fail_eof("ITEM: NUMBER OF ...");
@@ -55,12 +63,12 @@ public:
         if (!source_.next(line)) fail_eof("ITEM: BOX BOUNDS");
         expect_item(line, "ITEM: BOX BOUNDS");
         split_whitespace(line, fields_);
-        if (fields_.size() != 6)
+        // Old LAMMPS versions wrote no boundary flags: no axis is periodic then.
+        if (fields_.size() != 6 && fields_.size() != 3)
             source_.fail(0, "expected 'ITEM: BOX BOUNDS' with three boundary flags (an "
                             "orthogonal box; triclinic dumps are not supported)");
-        for (int a = 0; a < 3; ++a) {
-            box_.periodic[a] = fields_[3 + a].text == "pp";
-        }
+        for (int a = 0; a < 3; ++a)
+            box_.periodic[a] = fields_.size() == 6 && fields_[3 + std::size_t(a)].text == "pp";
         static const char* const lo_names[3] = {"xlo", "ylo", "zlo"};
         static const char* const hi_names[3] = {"xhi", "yhi", "zhi"};
         for (int a = 0; a < 3; ++a) {
