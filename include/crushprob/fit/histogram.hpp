@@ -31,8 +31,9 @@ struct histogram_options {
     double normalising_force = 0;
     /// Number of equal-width radius-index cells over [0, 1] (2-D histogram only).
     std::size_t radius_bins = 5;
-    /// R_min and R_max [m] of Eq. 10's radius index; both 0 means the sample's extremes.
+    /// R_min [m] of Eq. 10's radius index; radius_min = radius_max = 0 means the sample's extremes.
     double radius_min = 0;
+    /// R_max [m] of Eq. 10's radius index.
     double radius_max = 0;
 };
 
@@ -55,9 +56,11 @@ struct force_histogram {
     std::vector<double> samples;
     /// Bin edges in f, increasing; bins.size() + 1 of them.
     std::vector<double> edges;
+    /// The bins, in increasing f.
     std::vector<histogram_bin> bins;
     /// Index of the first log-spaced bin (== bins.size() when there is no tail).
     std::size_t first_tail_bin = 0;
+    /// Number of samples N.
     std::size_t sample_count() const { return samples.size(); }
 };
 
@@ -80,9 +83,13 @@ struct force_radius_histogram {
     std::vector<double> force_edges;     ///< shared f edges of every row
     std::vector<double> index_edges;     ///< radius-index edges, 0 … 1
     std::vector<histogram_cell> cells;   ///< row-major: cells[row * columns() + column]
+    /// Number of radius-index rows.
     std::size_t rows() const { return index_edges.empty() ? 0 : index_edges.size() - 1; }
+    /// Number of f columns.
     std::size_t columns() const { return force_edges.empty() ? 0 : force_edges.size() - 1; }
+    /// The cell in radius row `row` and f column `column` (unchecked).
     const histogram_cell& cell(std::size_t row, std::size_t column) const { return cells[row * columns() + column]; }
+    /// Number of samples N.
     std::size_t sample_count() const { return samples.size(); }
 };
 

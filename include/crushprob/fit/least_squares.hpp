@@ -87,6 +87,7 @@ struct least_squares_options {
 /// `standard_errors` are filled only when `converged()`; otherwise they are
 /// empty and `last_iterate` says where the iteration stopped (not a result).
 struct least_squares_result {
+    /// How the iteration ended.
     fit_status status = fit_status::iteration_limit;
     /// Human-readable summary of the status, iterations and χ².
     std::string message;
@@ -113,6 +114,7 @@ struct least_squares_result {
     /// Residual evaluations used, including those of finite-difference Jacobians.
     std::size_t evaluations = 0;
 
+    /// True when status is converged, the only case with parameters and covariance.
     bool converged() const { return status == fit_status::converged; }
     /// Throws fit_failed naming `context` unless converged.
     void require_converged(const std::string& context) const {

@@ -39,13 +39,17 @@ struct weibull_fit_options {
 
 /// A two-sided confidence interval.
 struct confidence_interval {
+    /// Lower end, in the parameter's unit.
     double lower = 0;
+    /// Upper end, in the parameter's unit.
     double upper = 0;
+    /// True when value lies in [lower, upper].
     bool contains(double value) const { return lower <= value && value <= upper; }
 };
 
 /// Result of fit_weibull: h(Φ) = (m/s0)(Φ/s0)^{m−1} e^{−(Φ/s0)^m}.
 struct weibull_fit_result {
+    /// A result around the fitted model; fit_weibull fills the rest.
     explicit weibull_fit_result(const weibull_strength<double>& fitted) : model(fitted) {}
     /// The fitted strength model, ready for make_scene.
     weibull_strength<double> model;
@@ -53,16 +57,17 @@ struct weibull_fit_result {
     double shape = 0;
     /// Scale s0 [N], the 63.2 % strength.
     double scale = 0;
-    /// Standard errors of m and s0 [N] from the observed Fisher information.
+    /// Standard error of m from the observed Fisher information.
     double shape_standard_error = 0;
+    /// Standard error of s0 [N] from the observed Fisher information.
     double scale_standard_error = 0;
     /// Inverse observed information in (m, s0); units 1, N, N².
     Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
     /// Wald intervals on the log scale, m e^{±z SE(ln m)}: positive, and closer to nominal
     /// coverage than m ± z SE for small samples.
     confidence_interval shape_wald;
-    confidence_interval scale_wald;  ///< [N]
-    /// Profile-likelihood intervals {θ : 2(ℓ̂ − ℓ_p(θ)) ≤ χ²_{1, level}}.
+    confidence_interval scale_wald;  ///< [N], s0 e^{±z SE(s0)/s0}
+    /// Profile-likelihood intervals {θ : 2(ℓ̂ − ℓ_p(θ)) ≤ χ²_{1, level}}, for m here and s0 below.
     confidence_interval shape_likelihood_ratio;
     confidence_interval scale_likelihood_ratio;  ///< [N]
     /// ℓ(m̂, ŝ0), with densities in 1/N.
@@ -81,6 +86,7 @@ struct weibull_fit_result {
     /// Kolmogorov–Smirnov D against the fitted cdf (no p-value: with estimated parameters the
     /// Kolmogorov distribution does not apply; use the bootstrap for one).
     double kolmogorov_smirnov = 0;
+    /// Number of strengths n.
     std::size_t sample_count = 0;
 };
 

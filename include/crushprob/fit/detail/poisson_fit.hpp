@@ -44,7 +44,9 @@ struct force_fit_options {
 
 /// A fitted parameter in the model's own parametrisation.
 struct fitted_parameter {
+    /// The constructor argument's name ("a", "beta", "theta_deg", …).
     std::string name;
+    /// Best-fit value, in the model's units (f is dimensionless; θ in degrees).
     double value = 0;
     /// Standard error, from the covariance propagated to this parametrisation (delta method).
     double standard_error = 0;
@@ -52,6 +54,7 @@ struct fitted_parameter {
 
 /// Pearson goodness of fit of a histogram fit: χ² = Σ (n_i − μ_i)²/μ_i over the fitted bins.
 struct goodness_of_fit {
+    /// Pearson χ².
     double chi_squared = 0;
     std::size_t degrees_of_freedom = 0;  ///< fitted bins − fitted parameters
     double reduced_chi_squared = 0;      ///< χ²/dof
