@@ -185,6 +185,16 @@ int run(const options& o) {
     series << "step,time_s,strain,stress_axial_Pa,stress_love_weber_Pa,F_mean_max_N,coordination,crushed,"
               "crushed_fraction_active,unbalanced_ratio\n";
     crushes << "step,strain,F_mean_max_N,id,radius_m,force_N,strength_N\n";
+    if (draw) {
+        // Every drawn strength, so that a reader can compare the draws with their
+        // distribution (the paper's Fig. 3), not only the strengths of crushed grains.
+        std::ofstream drawn(dir + "strengths.csv");
+        if (!drawn) throw std::runtime_error("crushprob-dem: cannot write into '" + o.out_dir + "'");
+        drawn.precision(17);
+        drawn << "id,radius_m,strength_N\n";
+        for (std::size_t i = 0; i < sim.size(); ++i)
+            drawn << sim.id(i) << ',' << sim.radius(i) << ',' << strengths.at(static_cast<std::size_t>(sim.id(i))) << '\n';
+    }
 
     const double height0 = sim.walls().position[dem::z_max] - sim.walls().position[dem::z_min];
     const std::int64_t step0 = sim.steps_taken();

@@ -1,0 +1,226 @@
+// fig6: the size-independent case of Marketos & Bolton (2007), end to end.
+//
+//  1. the DEM kernel compresses the sample without crushing, with tables at three
+//     stress levels (Figs. 1 and 2: pdfs of contact and per-particle max forces);
+//  2. the kernel's own max-force pdf is fitted with Eq. 1's form and Eq. 2's tail;
+//  3. the kernel reruns the compression with strengths drawn from Eq. 3 (Figs. 3, 4);
+//  4. P(F̄) from the paper's Eqs. 7 and 8, from the kernel's fitted pdfs and from its
+//     empirical pdf, against the simulation's crushed fraction (Fig. 6), with the
+//     binomial band of the count among the active grains.
+// Writes CSV files and PNG plots into --out; prints the numbers of the reproduction report.
+
+#include "figure_support.hpp"
+
+#include <crushprob/crushprob.hpp>
+#include <crushprob/fit/force_fits.hpp>
+#include <crushprob/fit/histogram.hpp>
+
+#include <algorithm>
+
+namespace {
+
+using figures::csv_writer;
+
+constexpr double stress_levels[] = {2e6, 4e6, 8e6};  // Pa: three stress levels of Figs. 1 and 2
+
+const char* eq3_scene = R"({"strength": {"type": "power_law", "k": 0.0395, "exponent": -0.5, "min": 160, "max": 640}})";
+
+crushprob::power_law_strength<double> eq3() { return {0.0395, -0.5, 160, 640}; }
+
+void write_histogram(csv_writer& out, int level, const crushprob::force_histogram& h) {
+    for (const auto& b : h.bins)
+        if (b.count > 0) out.row(level, b.centre, b.density, b.standard_error, b.count);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"fig6: the paper's size-independent case (Figs. 1-4 and 6), from the bundled DEM kernel"};
+    figures::options o;
+    figures::add_common_options(app, o, "out/fig6");
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (o.dem_binary.empty()) o.dem_binary = figures::default_dem_binary(argv[0]);
+        figures::fs::create_directories(o.out_dir);
+        const std::string base = o.reuse_dir.empty() ? o.out_dir : o.reuse_dir;
+        const std::string nocrush = !o.nocrush_dir.empty() ? o.nocrush_dir : base + "/nocrush";
+        const std::string crush = base + "/crush";
+        if (o.reuse_dir.empty()) {
+            std::ofstream(o.out_dir + "/eq3.json") << eq3_scene << "\n";
+            std::ostringstream levels;
+            levels << stress_levels[0] << ',' << stress_levels[1] << ',' << stress_levels[2];
+            if (o.nocrush_dir.empty()) figures::run_dem(o, nocrush, "none", levels.str());
+            figures::run_dem(o, crush, "strength:" + o.out_dir + "/eq3.json", "");
+        }
+        const std::string out = o.out_dir + "/";
+
+        // Figs. 1 and 2: pdfs at three stress levels, each normalised by its own mean.
+        const int levels = figures::snapshot_count(nocrush);
+        if (levels == 0) throw std::runtime_error("figures: no snapshot in " + nocrush);
+        csv_writer fig1(out + "fig1_contact_force_pdf.csv", "level,f,density,standard_error,count");
+        csv_writer fig2(out + "fig2_max_force_pdf.csv", "level,f,density,standard_error,count");
+        std::vector<double> pooled;
+        crushprob::histogram_options binning;
+        binning.body_bins = 25;
+        binning.tail_bins = 10;
+        std::size_t active = 0;
+        for (int k = 1; k <= levels; ++k) {
+            const auto s = figures::read_snapshot(nocrush, k);
+            active = s.max_forces.size();
+            write_histogram(fig1, k, crushprob::make_force_histogram(s.contact_forces, binning));
+            const auto h = crushprob::make_force_histogram(s.max_forces, binning);
+            write_histogram(fig2, k, h);
+            pooled.insert(pooled.end(), h.samples.begin(), h.samples.end());
+            std::printf("snapshot %d: F_mean %.4g N over %zu active particles, %zu contacts\n", k, s.mean_max_force,
+                        s.max_forces.size(), s.contact_forces.size());
+        }
+
+        // The kernel's own max-force pdf: Eq. 1's form, Eq. 2's tail above f = 2, and the empirical pdf.
+        crushprob::histogram_options pooled_binning = binning;
+        pooled_binning.normalising_force = 1;  // the samples are already normalised per level
+        const auto pooled_histogram = crushprob::make_force_histogram(pooled, pooled_binning);
+        const auto eq1_fit = crushprob::fit_power_exponential(pooled_histogram);
+        const auto tail_fit = crushprob::fit_exponential_tail(pooled_histogram, 2.0);
+        const auto empirical = crushprob::tabulated_force<double>::from_samples(pooled, 40, 0.05);
+        {
+            csv_writer fits(out + "fit_parameters.csv", "model,parameter,value,standard_error,chi2_per_dof,p_value");
+            for (const auto& p : eq1_fit.parameters)
+                fits.row("eq1", p.name, p.value, p.standard_error, eq1_fit.goodness.reduced_chi_squared, eq1_fit.goodness.p_value);
+            for (const auto& p : tail_fit.parameters)
+                fits.row("eq2", p.name, p.value, p.standard_error, tail_fit.goodness.reduced_chi_squared, tail_fit.goodness.p_value);
+        }
+        const auto paper_eq1 = crushprob::power_exponential_force<double>(2.6, 53, 15, 54);
+        const auto paper_eq2 = crushprob::exponential_tail_force<double>(247, 3.77, 2);
+        {
+            csv_writer curves(out + "fig2_fits.csv", "f,paper_eq1,paper_eq1_normalised,paper_eq2,kernel_eq1,kernel_eq2,empirical");
+            const auto paper_eq1_normalised = paper_eq1.normalised();
+            for (double f = 0.01; f <= 6.0; f += 0.01)
+                curves.row(f, paper_eq1.pdf(f), paper_eq1_normalised.pdf(f), f >= 2 ? paper_eq2.pdf(f) : 0.0,
+                           eq1_fit.model.pdf(f), f >= 2 ? tail_fit.model.pdf(f) : 0.0, empirical.pdf(f));
+        }
+
+        // Fig. 3: the strengths drawn for the crushing run against Eq. 3.
+        {
+            const figures::table drawn(crush + "/strengths.csv");
+            auto strengths = drawn.column("strength_N");
+            csv_writer fig3(out + "fig3_strengths.csv", "phi_N,density_drawn,standard_error,eq3");
+            const int bins = 24;
+            const double width = (640.0 - 160.0) / bins;
+            std::vector<double> counts(bins, 0);
+            for (double phi : strengths) counts[std::min(bins - 1, int((phi - 160) / width))] += 1;
+            const double n = double(strengths.size());
+            for (int b = 0; b < bins; ++b) {
+                const double centre = 160 + (b + 0.5) * width;
+                fig3.row(centre, counts[b] / (n * width), std::sqrt(counts[b]) / (n * width), eq3().pdf(centre));
+            }
+        }
+
+        // Figs. 4 and 6: the crushing run.
+        const figures::table series(crush + "/series.csv");
+        const auto strain = series.column("strain");
+        const auto stress = series.column("stress_axial_Pa");
+        const auto fmean = series.column("F_mean_max_N");
+        const auto crushed = series.column("crushed");
+        const auto fraction = series.column("crushed_fraction_active");
+        {
+            csv_writer fig4(out + "fig4_stress_crush_rate.csv", "strain,stress_axial_Pa,crushes_per_unit_strain");
+            for (std::size_t r = 1; r < series.size(); ++r) {
+                const double rate = (crushed[r] - crushed[r - 1]) / std::max(strain[r] - strain[r - 1], 1e-12);
+                fig4.row(strain[r], stress[r], rate);
+            }
+        }
+        const auto eq7 = crushprob::make_scene(paper_eq1, eq3());
+        const auto eq7_normalised = crushprob::make_scene(paper_eq1.normalised(), eq3());
+        const auto eq8 = crushprob::make_scene(paper_eq2, eq3());
+        const auto kernel_eq1 = crushprob::make_scene(eq1_fit.model, eq3());
+        const auto kernel_eq2 = crushprob::make_scene(tail_fit.model, eq3());
+        const auto kernel_empirical = crushprob::make_scene(empirical, eq3());
+        crushprob::evaluation_options<double> tolerance;
+        tolerance.relative_tolerance = 1e-8;
+        const double n_active = double(active);
+        {
+            csv_writer fig6(out + "fig6_probability.csv",
+                            "F_mean_N,paper_eq7,paper_eq7_normalised,paper_eq8,paper_eq8_valid,kernel_eq1,kernel_eq2,"
+                            "kernel_eq2_valid,kernel_empirical,band_low,band_high");
+            for (double f = 5; f <= 200; f += 1) {
+                const double p = crush_probability(kernel_empirical, f, tolerance).value;
+                const auto p8 = crush_probability(eq8, f);
+                const auto k8 = crush_probability(kernel_eq2, f);
+                const double half = figures::binomial_half_width(p, n_active);
+                fig6.row(f, crush_probability(eq7, f, tolerance).value, crush_probability(eq7_normalised, f, tolerance).value,
+                         p8.value, int(p8.valid), crush_probability(kernel_eq1, f, tolerance).value, k8.value, int(k8.valid),
+                         p, std::max(p - half, 0.0), p + half);
+            }
+        }
+        {
+            csv_writer sim(out + "fig6_simulation.csv", "F_mean_N,crushed_fraction_active,crushed,strain");
+            for (std::size_t r = 0; r < series.size(); ++r)
+                if (std::isfinite(fraction[r])) sim.row(fmean[r], fraction[r], crushed[r], strain[r]);
+        }
+
+        // The report's numbers: first crush, onset predicted for N active grains, and
+        // the F̄ up to which the simulation stays inside the binomial band of the
+        // kernel's empirical prediction (from the first crush on, the running maximum of F̄).
+        double first_crush_force = NAN, first_crush_strain = NAN, agree_until = NAN;
+        double running_max = 0;
+        bool left_band = false;
+        for (std::size_t r = 0; r < series.size(); ++r) {
+            running_max = std::max(running_max, fmean[r]);
+            if (crushed[r] > 0 && std::isnan(first_crush_force)) {
+                first_crush_force = running_max;
+                first_crush_strain = strain[r];
+            }
+            if (!std::isnan(first_crush_force) && !left_band && std::isfinite(fraction[r])) {
+                const double p = crush_probability(kernel_empirical, running_max, tolerance).value;
+                const double half = std::max(figures::binomial_half_width(p, n_active), 1.0 / n_active);
+                if (std::abs(fraction[r] - p) > half) left_band = true;
+                else agree_until = running_max;
+            }
+        }
+        std::printf("active grains: %zu\n", active);
+        std::printf("kernel fit eq1: a %.4g b %.4g c %.4g d %.4g (chi2/dof %.3g)\n", eq1_fit.model.a(), eq1_fit.model.b(),
+                    eq1_fit.model.c(), eq1_fit.model.d(), eq1_fit.goodness.reduced_chi_squared);
+        std::printf("kernel fit eq2: alpha %.4g beta %.4g (chi2/dof %.3g)\n", tail_fit.model.alpha(), tail_fit.model.beta(),
+                    tail_fit.goodness.reduced_chi_squared);
+        std::printf("kernel empirical pdf: mass above f=2 %.4g\n", empirical.survival(2.0));
+        std::printf("first crush: F_mean %.4g N at strain %.4g\n", first_crush_force, first_crush_strain);
+        std::printf("onset predicted (N P = 1, N = %zu): paper eq7 %.4g N, paper eq8 %.4g N, kernel empirical %.4g N\n", active,
+                    crushprob::onset_mean_force(eq7, n_active), crushprob::onset_mean_force(eq8, n_active),
+                    crushprob::onset_mean_force(kernel_empirical, n_active, tolerance));
+        std::printf("simulation inside the binomial band of the kernel prediction up to F_mean %.4g N\n", agree_until);
+
+        // PNGs.
+        figures::plot(out + "fig1.gp", figures::png_header(out + "fig1.png", "Fig. 1: pdf of normal contact force / mean") +
+            "set multiplot layout 1,2\nset xlabel 'f = F / mean F'\nset ylabel 'pdf'\n"
+            "plot for [k=1:3] '" + out + "fig1_contact_force_pdf.csv' using ($1==k?$2:1/0):3 with linespoints title sprintf('level %d',k)\n"
+            "set logscale y\nplot for [k=1:3] '" + out + "fig1_contact_force_pdf.csv' using ($1==k?$2:1/0):3 with linespoints title sprintf('level %d',k)\n"
+            "unset multiplot\n");
+        figures::plot(out + "fig2.gp", figures::png_header(out + "fig2.png", "Fig. 2: pdf of max normal force per particle / mean") +
+            "set multiplot layout 1,2\nset xlabel 'f = F_max / mean F_max'\nset ylabel 'pdf'\nset xrange [0:6]\n"
+            "plot for [k=1:3] '" + out + "fig2_max_force_pdf.csv' using ($1==k?$2:1/0):3 with points title sprintf('level %d',k), "
+            "'" + out + "fig2_fits.csv' using 1:3 with lines lw 2 title 'paper Eq. 1 (normalised)', '' using 1:5 with lines lw 2 title 'kernel fit, Eq. 1 form'\n"
+            "set logscale y\nset yrange [1e-5:2]\n"
+            "plot for [k=1:3] '" + out + "fig2_max_force_pdf.csv' using ($1==k?$2:1/0):3 with points title sprintf('level %d',k), "
+            "'" + out + "fig2_fits.csv' using 1:3 with lines lw 2 title 'paper Eq. 1 (normalised)', '' using 1:($4>0?$4:1/0) with lines lw 2 title 'paper Eq. 2', "
+            "'' using 1:5 with lines lw 2 title 'kernel Eq. 1 form', '' using 1:($6>0?$6:1/0) with lines lw 2 title 'kernel Eq. 2 form'\n"
+            "unset multiplot\n");
+        figures::plot(out + "fig3.gp", figures::png_header(out + "fig3.png", "Fig. 3: strengths drawn vs Eq. 3", 700, 500) +
+            "set xlabel 'strength [N]'\nset ylabel 'pdf [1/N]'\n"
+            "plot '" + out + "fig3_strengths.csv' using 1:2:3 with yerrorbars title 'drawn', '' using 1:4 with lines lw 2 title 'Eq. 3'\n");
+        figures::plot(out + "fig4.gp", figures::png_header(out + "fig4.png", "Fig. 4: axial stress and crush rate (strength independent of size)", 900, 500) +
+            "set xlabel 'axial strain'\nset ylabel 'axial stress [MPa]'\nset y2label 'crushes per unit strain'\nset y2tics\nset ytics nomirror\n"
+            "plot '" + out + "fig4_stress_crush_rate.csv' using 1:($2/1e6) with lines lw 2 title 'axial stress', '' using 1:3 axes x1y2 with impulses title 'crush rate'\n");
+        figures::plot(out + "fig6.gp", figures::png_header(out + "fig6.png", "Fig. 6: probability of one crush vs mean max force", 900, 600) +
+            "set xlabel 'mean maximum particle force [N]'\nset ylabel 'probability of one crush'\nset key top left\nset xrange [0:200]\nset yrange [0:*]\n"
+            "plot '" + out + "fig6_probability.csv' using 1:10:11 with filledcurves fs transparent solid 0.2 noborder title 'binomial band (kernel empirical)', "
+            "'' using 1:2 with lines lw 2 title 'paper Eq. 7', '' using 1:3 with lines lw 2 dt 2 title 'paper Eq. 7, Eq. 1 normalised', "
+            "'' using 1:($5>0?$4:1/0) with lines lw 2 title 'paper Eq. 8 (valid range)', '' using 1:6 with lines lw 2 title 'kernel fit, Eq. 1 form', "
+            "'' using 1:9 with lines lw 2 title 'kernel empirical pdf', "
+            "'" + out + "fig6_simulation.csv' using 1:2 with lines lw 2 lc rgb 'black' title 'crushing simulation'\n");
+        std::printf("fig6: wrote CSV and PNG files into %s\n", o.out_dir.c_str());
+    } catch (const std::exception& error) {
+        std::fprintf(stderr, "%s\n", error.what());
+        return 2;
+    }
+    return 0;
+}
