@@ -13,12 +13,18 @@
 ///  - no integral at all for an exponential tail with a power-law strength.
 
 #include <crushprob/core/error.hpp>
+#include <crushprob/core/gauss_kronrod.hpp>
+#include <crushprob/core/incomplete_gamma_sum.hpp>
 #include <crushprob/core/quadrature.hpp>
 #include <crushprob/core/result.hpp>
 #include <crushprob/core/special_functions.hpp>
+#include <crushprob/force/callable.hpp>
 #include <crushprob/force/exponential_tail.hpp>
+#include <crushprob/force/power_exponential.hpp>
+#include <crushprob/force/two_regime.hpp>
 #include <crushprob/strength/dependence.hpp>
 #include <crushprob/strength/power_law.hpp>
+#include <crushprob/strength/weibull_characteristic_stress.hpp>
 
 #include <boost/math/special_functions/gamma.hpp>
 #include <boost/math/tools/roots.hpp>
@@ -26,6 +32,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -79,6 +86,27 @@ struct log_integral {
     bool within_domain = true;
 };
 
+/// erfc in the fastest accurate form for the type: the C library's for the
+/// built-in floating types (a few ulps, a fraction of Boost's cost), Boost's otherwise.
+inline double fast_erfc(double x) { return std::erfc(x); }
+inline long double fast_erfc(long double x) { return std::erfc(x); }
+template <class Real>
+Real fast_erfc(const Real& x) {
+    return boost::math::erfc(x);
+}
+
+/// ln and √ for any real type in member initialisers, where no using-declaration can go.
+template <class Real>
+Real log_of(const Real& v) {
+    using std::log;
+    return log(v);
+}
+template <class Real>
+Real sqrt_of(const Real& v) {
+    using std::sqrt;
+    return sqrt(v);
+}
+
 template <class Force, class Real>
 Real force_log_survival(const Force& force, const Real& x, const Real& radius_index) {
     if constexpr (Force::size_conditional)
@@ -102,11 +130,126 @@ Real force_break_point(const Force& force, const Real& radius_index) {
     }
 }
 
-/// Strength accessors that pass the radius only to size-conditional models.
+/// The force at one radius index as the quadratures evaluate it: ln g, ln S and
+/// the regime break. Specialisations hoist per-model constants out of the node
+/// loops and use cheaper exact forms; this generic one forwards to the model.
+template <class Force>
+struct is_callable_force : std::false_type {};
+template <class Real, class Pdf>
+struct is_callable_force<callable_force<Real, Pdf>> : std::true_type {};
+template <class Real, class Pdf>
+struct is_callable_force<callable_conditional_force<Real, Pdf>> : std::true_type {};
+
+template <class Force, class Real>
+struct bound_force {
+    /// Whether ln S costs about as much as ln g (false for user pdfs, whose survival
+    /// is an exp–sinh quadrature: the composition then avoids it where it can).
+    static constexpr bool cheap_survival = !is_callable_force<Force>::value;
+    const Force& model;
+    Real index;
+    bound_force(const Force& m, const Real& radius_index) : model(m), index(radius_index) {}
+    void rebind(const Real& radius_index) { index = radius_index; }
+    Real log_pdf(const Real& x) const {
+        if constexpr (Force::size_conditional) return model.log_pdf(x, index);
+        else return model.log_pdf(x);
+    }
+    Real log_survival(const Real& x) const { return force_log_survival(model, x, index); }
+    Real break_point() const { return force_break_point(model, index); }
+    Real domain_lower() const { return model.domain_lower(); }
+};
+
+template <class Force, class Real>
+struct force_at : bound_force<Force, Real> {
+    using bound_force<Force, Real>::bound_force;
+};
+
+/// Eq. 1: for integer b the incomplete gamma of the survival is a finite sum of
+/// positive terms, some 50 multiplications instead of Boost's series and
+/// continued fractions (which cost microseconds at order 54).
+template <class Real>
+struct force_at<power_exponential_force<Real>, Real> : bound_force<power_exponential_force<Real>, Real> {
+    using bound_force<power_exponential_force<Real>, Real>::model;
+    Real log_c;
+    int order;  // b + 1 when it is an integer the sum serves, else 0
+    force_at(const power_exponential_force<Real>& m, const Real& radius_index)
+        : bound_force<power_exponential_force<Real>, Real>(m, radius_index), log_c(log_of(m.c())),
+          order(is_integer_gamma_order(Real(m.b() + 1)) ? static_cast<int>(m.b() + 1) : 0) {}
+    Real log_survival(const Real& x) const {
+        const Real xc = x > 0 ? x : Real(0);
+        const Real z = model.c() * (xc + model.a());
+        if (order > 0 && z > 0 && model.b() > 0) return model.log_pdf(xc) - log_c + log_upper_gamma_ratio_integer(order, z);
+        return model.log_survival(x);
+    }
+};
+
+/// Eq. 11 at one radius index, as printed: the constants of both regimes once,
+/// and below the break the survival as G·(erfc(z) − erfc(z_b)) + T with T the
+/// exponential regime's mass. T bounds the survival from below, so the erfc
+/// difference, whose absolute error is a few ε, costs S only ~G/T·ε relative,
+/// and one erfc replaces the log-space erfc difference. The normalised model
+/// and parameter sets without that floor (A2 = 0) go to the model itself.
+template <class Real>
+struct force_at<two_regime_force<Real>, Real> : bound_force<two_regime_force<Real>, Real> {
+    using bound_force<two_regime_force<Real>, Real>::model;
+    using bound_force<two_regime_force<Real>, Real>::index;
+    bool fast;
+    Real cos_t = 1, sin_t = 0, u0 = 0, log_gauss = 0, log_a2 = 0, log_tail = 0, gauss_weight = 0, erfc_break = 0,
+         tail_mass = 0, f_break = -1;
+
+    force_at(const two_regime_force<Real>& m, const Real& radius_index)
+        : bound_force<two_regime_force<Real>, Real>(m, radius_index) {
+        using std::cos;
+        using std::exp;
+        using std::log;
+        using std::sin;
+        const Real theta = m.theta_deg() * boost::math::constants::pi<Real>() / 180;
+        cos_t = cos(theta);
+        sin_t = sin(theta);
+        rebind(radius_index);
+        fast = !m.is_normalised() && m.A1() > 0 && m.A2() > 0;
+        if (!fast) return;
+        log_gauss = log(m.A1() / (m.sigma() * boost::math::constants::root_two_pi<Real>()));
+        log_a2 = log(m.A2());
+        log_tail = log(m.A2() / (-m.B2() * cos_t));
+        gauss_weight = m.A1() / (2 * cos_t);
+        erfc_break = fast_erfc(Real((m.u_break() - m.mu()) / (m.sigma() * boost::math::constants::root_two<Real>())));
+        tail_mass = exp(log_tail + m.B2() * m.u_break());
+        fast = tail_mass >= safe_log_threshold<Real>();
+    }
+    /// Moves to another radius index: only the offset of u and the break move.
+    void rebind(const Real& radius_index) {
+        index = radius_index;
+        u0 = radius_index * sin_t;
+        f_break = model.break_point(radius_index);
+    }
+    Real log_pdf(const Real& x) const {
+        if (!fast) return model.log_pdf(x, index);
+        if (x < 0) return -std::numeric_limits<Real>::infinity();
+        const Real u = x * cos_t + u0;
+        if (u <= model.u_break()) {
+            const Real z = (u - model.mu()) / model.sigma();
+            return log_gauss - z * z / 2;
+        }
+        return log_a2 + model.B2() * u;
+    }
+    Real log_survival(const Real& x) const {
+        using std::log;
+        if (!fast) return model.log_survival(x, index);
+        const Real u = (x > 0 ? x : Real(0)) * cos_t + u0;
+        if (u >= model.u_break()) return log_tail + model.B2() * u;
+        const Real z = (u - model.mu()) / (model.sigma() * boost::math::constants::root_two<Real>());
+        return log(gauss_weight * (fast_erfc(z) - erfc_break) + tail_mass);
+    }
+    Real break_point() const { return f_break; }
+};
+
+/// The strength at one radius: support, mass and cdf, with the radius passed only
+/// to size-conditional models. Specialisations keep per-radius constants.
 template <class Strength, class Real>
 struct strength_at {
     const Strength& model;
     Real radius;
+    strength_at(const Strength& m, const Real& r) : model(m), radius(r) {}
     Real lower() const {
         if constexpr (Strength::dependence == strength_dependence::conditional_on_radius) return model.lower(radius);
         else return model.lower();
@@ -123,75 +266,196 @@ struct strength_at {
         if constexpr (Strength::dependence == strength_dependence::conditional_on_radius) return model.cdf(phi, radius);
         else return model.cdf(phi);
     }
-    Real quantile(const Real& p) const {
-        if constexpr (Strength::dependence == strength_dependence::conditional_on_radius) return model.quantile(p, radius);
-        else return model.quantile(p);
+};
+
+/// Eq. 3 and every power law: k ∫_lo^Φ t^a dt; for a = −1/2 (Eq. 3) the
+/// difference of square roots as 2k(Φ − lo)/(√Φ + √lo), free of cancellation.
+template <class Real>
+struct strength_at<power_law_strength<Real>, Real> {
+    const power_law_strength<Real>& model;
+    Real radius, lo, hi, total, root_lo;
+    bool root;
+    strength_at(const power_law_strength<Real>& m, const Real& r)
+        : model(m), radius(r), lo(m.lower()), hi(m.upper()), total(m.mass()), root_lo(sqrt_of(m.lower())),
+          root(m.exponent() == Real(-0.5)) {}
+    Real lower() const { return lo; }
+    Real upper() const { return hi; }
+    Real mass() const { return total; }
+    Real cdf(const Real& phi) const {
+        using std::sqrt;
+        if (!(phi > lo)) return Real(0);
+        if (!(phi < hi)) return total;
+        if (root) return 2 * model.k() * (phi - lo) / (sqrt(phi) + root_lo);
+        return model.cdf(phi);
     }
 };
 
-/// Sums the pieces of a split tanh–sinh integral of exp(log_f − shift) over [a, b].
-template <class Real, class LogIntegrand>
-log_integral<Real> integrate_log_pieces(LogIntegrand&& log_f, std::vector<Real> cuts, const Real& shift,
-                                        const Real& tolerance) {
+/// The size-scaled Weibull: its scale at this radius once (the model recomputes
+/// it, with a power, at every call), then 1 − e^{−(Φ/λ)^m} by expm1.
+template <class Real>
+struct strength_at<weibull_characteristic_stress_strength<Real>, Real> {
+    const weibull_characteristic_stress_strength<Real>& model;
+    Real radius, scale, shape;
+    int integer_shape;  // m when it is a small integer (a product beats pow), else 0
+    strength_at(const weibull_characteristic_stress_strength<Real>& m, const Real& r)
+        : model(m), radius(r), scale(m.scale(r)), shape(m.shape()), integer_shape(small_integer(m.shape())) {}
+    Real lower() const { return Real(0); }
+    Real upper() const { return std::numeric_limits<Real>::infinity(); }
+    Real mass() const { return Real(1); }
+    Real cdf(const Real& phi) const {
+        using std::pow;
+        if (!(phi > 0)) return Real(0);
+        const Real z = phi / scale;
+        Real power;
+        if (integer_shape > 0) {
+            power = z;
+            for (int k = 1; k < integer_shape; ++k) power *= z;
+        } else {
+            power = pow(z, shape);
+        }
+        return -boost::math::expm1(-power);
+    }
+
+private:
+    static int small_integer(const Real& m) {
+        using std::floor;
+        return m >= 1 && m <= 8 && floor(m) == m ? static_cast<int>(m) : 0;
+    }
+};
+
+/// The Kronrod order a tolerance needs: 15 points per panel down to 1e-10, 31
+/// to 1e-20 (double's floor), 61 beyond (multiprecision references).
+template <class Real, class Body>
+decltype(auto) with_kronrod_order(const Real& tolerance, Body&& body) {
+    if (tolerance >= Real(1e-10)) return body(std::integral_constant<unsigned, 15>{});
+    if (tolerance >= Real(1e-20)) return body(std::integral_constant<unsigned, 31>{});
+    return body(std::integral_constant<unsigned, 61>{});
+}
+
+/// Decay length of a log-integrand at a: 1/(−d ln f/dx) by a one-sided
+/// difference, or `fallback` where f does not decay there.
+template <class Real, class LogF>
+Real decay_length(LogF&& log_f, const Real& a, const Real& fallback) {
+    using std::abs;
+    const Real step = Real(1e-4) * (1 + abs(a));
+    const Real here = log_f(a);
+    const Real there = log_f(Real(a + step));
+    const Real slope = (here - there) / step;
+    if (!(slope > 0) || !(boost::math::isfinite)(slope)) return fallback;
+    return 1 / slope;
+}
+
+/// Adds the panels of [a, b] graded from a: the first `first` wide, each next
+/// `growth` times wider, as an integrand decaying from a wants. Stops early when
+/// `remainder(x)` (a bound on the integral beyond x, or a negative value when
+/// none is known) is below the tolerance's share; returns that bound then, else −1.
+template <class Panels, class F, class Real, class Remainder>
+Real add_graded(Panels& panels, F& f, const Real& a, const Real& b, const Real& first, const Real& offset,
+                const Real& tolerance, Remainder&& remainder) {
+    const Real growth = 4;
+    Real x = a, width = first;
+    while (x < b) {
+        const Real next = b - x > width ? Real(x + width) : b;
+        panels.add(f, x, next);
+        x = next;
+        width *= growth;
+        if (x < b) {
+            const Real bound = remainder(x);
+            if (bound >= 0 && bound <= tolerance / 8 * (panels.value() + offset)) return bound;
+        }
+    }
+    return Real(-1);
+}
+
+/// ∫ h(Φ) S(Φ/F̄ | I) dΦ, integrated by parts into ∫ g(x | I) H(x F̄) dx over
+/// x ∈ [Φ_lo/F̄, Φ_hi/F̄] plus mass·S(Φ_hi/F̄ | I): the pdf g and the strength cdf H
+/// are cheaper than the survival and the quantile the direct form needs, and H
+/// stays bounded where the strength pdf has endpoint singularities. The integrand
+/// is scaled by mass·S(x_lo), an upper bound of the integral, so it stays in range
+/// where P underflows. Kinks (the force's regime break) split the range; pieces
+/// are graded from their left end by the force's decay length, and the range is
+/// cut where mass·(S(x) − S(x_hi)), which bounds the rest, is negligible.
+template <unsigned N, class Real, class ForceAt, class StrengthAt>
+log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, const Real& mean_force,
+                                     const Real& tolerance) {
     using std::exp;
     using std::log;
-    std::sort(cuts.begin(), cuts.end());
-    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-    Real sum = 0;
-    Real error = 0;
     log_integral<Real> out;
-    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
-        const Real a = cuts[k];
-        const Real b = cuts[k + 1];
-        auto piece = integrate_tanh_sinh<Real>(
-            [&](const Real& x) {
-                const Real value = log_f(x < a ? a : (x > b ? b : x));
-                return exp(value - shift);
-            },
-            a, b, tolerance);
-        sum += piece.value;
-        error += piece.abs_error;
-        out.evaluations += piece.evaluations;
+    const Real inf = std::numeric_limits<Real>::infinity();
+    const Real x_lo = h.lower() / mean_force;
+    const Real x_hi = h.upper() / mean_force;
+    const Real mass = h.mass();
+    out.within_domain = x_lo >= g.domain_lower();
+    std::size_t evaluations = 0;
+    const Real shift = ForceAt::cheap_survival ? g.log_survival(x_lo) : g.log_pdf(x_lo);
+    ++evaluations;
+    if (shift == -inf) {
+        out.evaluations = evaluations;
+        return out;
     }
-    out.log_value = sum > 0 ? shift + log(sum) : -std::numeric_limits<Real>::infinity();
-    out.rel_error = sum > 0 ? error / sum : Real(0);
+    auto f = [&](const Real& x) {
+        ++evaluations;
+        const Real log_g = g.log_pdf(x);
+        if (log_g == -inf) return Real(0);
+        return exp(log_g - shift) * (h.cdf(Real(x * mean_force)) / mass);
+    };
+    // The closed-form end term mass·S(x_hi), scaled like the integrand.
+    Real tail = 0;
+    if (x_hi < inf) {
+        tail = exp(g.log_survival(x_hi) - shift);
+        ++evaluations;
+    }
+    auto remainder = [&](const Real& x) -> Real {
+        if (!ForceAt::cheap_survival && x_hi < inf) return Real(-1);
+        ++evaluations;
+        const Real rest = exp(g.log_survival(x) - shift) - tail;
+        return rest > 0 ? rest : Real(0);
+    };
+    panel_set<Real, N> panels;
+    Real cuts[3] = {x_lo, x_hi, x_hi};
+    const Real f_break = g.break_point();
+    if (f_break > x_lo && f_break < x_hi) cuts[1] = f_break;
+    Real truncation = 0;
+    for (int k = 0; k < 2; ++k) {
+        const Real a = cuts[k], b = cuts[k + 1];
+        if (!(b > a)) continue;
+        auto log_g = [&](const Real& x) { ++evaluations; return g.log_pdf(x); };
+        const Real span = b < inf ? Real(b - a) : Real(1 + a);
+        const Real first = Real(N == 15 ? 4 : 8) * decay_length(log_g, a, span);
+        const Real bound = add_graded(panels, f, a, b, first, tail, tolerance, remainder);
+        if (bound >= 0) {
+            truncation = bound;
+            break;
+        }
+    }
+    panels.refine(f, tolerance, tail, truncation);
+    const Real sum = panels.value() + tail;
+    out.evaluations = evaluations;
+    if (!(sum > 0)) return out;
+    out.log_value = shift + log(mass) + log(sum);
+    out.rel_error = (panels.error() + truncation) / sum;
     return out;
 }
 
-/// ∫ h(Φ) S(Φ/F̄ | I) dΦ over the strength support, integrated in the strength's
-/// probability variable u = H(Φ)/mass, where the integrand S(Q(u)/F̄) is bounded
-/// by one and free of the strength pdf's endpoint singularities.
-template <class Real, class Force, class Strength>
-log_integral<Real> strength_integral(const Force& force, const strength_at<Strength, Real>& strength,
-                                     const Real& mean_force, const Real& radius_index, const Real& tolerance) {
-    const Real lower = strength.lower();
-    const Real upper = strength.upper();
-    const Real log_survival_at_lower = force_log_survival(force, Real(lower / mean_force), radius_index);
-    log_integral<Real> out;
-    out.within_domain = lower / mean_force >= force.domain_lower();
-    if (log_survival_at_lower == -std::numeric_limits<Real>::infinity()) return out;
-    const Real mass = strength.mass();
-    std::vector<Real> cuts{Real(0), Real(1)};
-    const Real break_force = force_break_point(force, radius_index) * mean_force;
-    if (break_force > lower && break_force < upper) cuts.push_back(strength.cdf(break_force) / mass);
-    auto log_integrand = [&](const Real& u) {
-        const Real phi = u <= 0 ? lower : (u >= 1 ? upper : strength.quantile(u));
-        if (!(boost::math::isfinite)(phi)) return -std::numeric_limits<Real>::infinity();
-        return force_log_survival(force, Real(phi / mean_force), radius_index);
-    };
-    auto integral = integrate_log_pieces<Real>(log_integrand, cuts, log_survival_at_lower, tolerance);
-    using std::log;
-    integral.log_value += log(mass);
-    integral.within_domain = out.within_domain;
-    integral.evaluations += 1;
-    return integral;
-}
+/// Cuts of the size integral: at most this many interior radius indices.
+template <class Real>
+struct index_cuts {
+    std::array<Real, 16> at{};
+    std::size_t count = 0;
+    void push(const Real& c) {
+        if (c > 0 && c < 1 && count < at.size()) at[count++] = c;
+    }
+    void sort_unique() {
+        std::sort(at.begin(), at.begin() + count);
+        count = static_cast<std::size_t>(std::unique(at.begin(), at.begin() + count) - at.begin());
+    }
+};
 
-/// Radius indices in (0, 1) where Φ(R(I))/F̄ crosses the force's regime break.
+/// Adds the radius indices in (0, 1) where Φ(R(I))/F̄ crosses the force's regime
+/// break: sign changes over a fixed sampling, each polished by TOMS 748.
 template <class Real, class Force, class Strength, class Size>
-std::vector<Real> deterministic_break_crossings(const Force& force, const Strength& strength, const Size& size,
-                                                const Real& mean_force) {
-    std::vector<Real> crossings;
+void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Strength& strength, const Size& size,
+                         const Real& mean_force) {
     if constexpr (has_break_point<Force, Real>::value) {
         auto distance = [&](const Real& index) {
             const Real f_break = force_break_point(force, index);
@@ -208,13 +472,14 @@ std::vector<Real> deterministic_break_crossings(const Force& force, const Streng
                 auto root = boost::math::tools::toms748_solve(
                     distance, previous_index, index, previous, current,
                     boost::math::tools::eps_tolerance<Real>(), iterations);
-                crossings.push_back((root.first + root.second) / 2);
+                cuts.push((root.first + root.second) / 2);
             }
             previous_index = index;
             previous = current;
         }
+    } else {
+        (void)cuts, (void)force, (void)strength, (void)size, (void)mean_force;
     }
-    return crossings;
 }
 
 template <class Real>
@@ -235,15 +500,110 @@ void require_mean_force(const Real& mean_force) {
         throw_invalid("crush_probability", "mean_force", "must be positive and finite", format_value(mean_force));
 }
 
-/// The largest of log_f over the ends, the cuts and a few interior points: the
-/// shift that keeps exp(log_f − shift) within range for integrands without a
-/// narrow interior peak.
-template <class Real, class LogIntegrand>
-Real log_scale(LogIntegrand&& log_f, const std::vector<Real>& cuts) {
-    Real best = -std::numeric_limits<Real>::infinity();
-    for (const Real& c : cuts) best = std::max(best, Real(log_f(c)));
-    for (int k = 1; k < 16; ++k) best = std::max(best, Real(log_f(Real(k) / 16)));
-    return best;
+/// ∫ exp(log_f) over [0, 1] split at `cuts`, for the size integrals: scaled by
+/// the larger end value (the integrands here peak at an end: a survival falling
+/// with size, or rising), each piece graded from its left end by the
+/// integrand's decay length.
+template <unsigned N, class Real, class LogF>
+log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cuts, const Real& tolerance) {
+    using std::exp;
+    using std::log;
+    const Real inf = std::numeric_limits<Real>::infinity();
+    log_integral<Real> out;
+    const Real left = log_f(Real(0)), right = log_f(Real(1));
+    const Real shift = left > right ? left : right;
+    if (shift == -inf) return out;
+    auto f = [&](const Real& x) {
+        const Real v = log_f(x);
+        return v == -inf ? Real(0) : Real(exp(v - shift));
+    };
+    panel_set<Real, N> panels;
+    Real a = 0;
+    auto no_bound = [](const Real&) { return Real(-1); };
+    for (std::size_t k = 0; k <= cuts.count; ++k) {
+        const Real b = k < cuts.count ? cuts.at[k] : Real(1);
+        if (b > a) {
+            const Real first = Real(N == 15 ? 4 : 8) * decay_length(log_f, a, Real(b - a));
+            add_graded(panels, f, a, b, first, Real(0), tolerance, no_bound);
+        }
+        a = b;
+    }
+    panels.refine(f, tolerance);
+    const Real sum = panels.value();
+    if (!(sum > 0)) return out;
+    out.log_value = shift + log(sum);
+    out.rel_error = panels.error() / sum;
+    return out;
+}
+
+/// P(F̄) with N-point Kronrod panels (see with_kronrod_order).
+template <unsigned N, class Force, class Strength, class Size, class Real>
+probability_result<Real> crush_probability_with(const scene<Force, Strength, Size>& sc, const Real& mean_force,
+                                                const Real& tolerance) {
+    using std::log;
+    const Real inf = std::numeric_limits<Real>::infinity();
+    probability_result<Real> result;
+    if constexpr (!needs_size_integral<Force, Strength>) {
+        // Eqs. 5/6: one integral over strength; any size model is irrelevant.
+        const force_at<Force, Real> g(sc.force, Real(0));
+        const strength_at<Strength, Real> h(sc.strength, Real(0));
+        const auto inner = strength_integral<N>(g, h, mean_force, tolerance);
+        result.evaluations = inner.evaluations;
+        result.within_domain = inner.within_domain;
+        finish(result, inner.log_value, inner.rel_error);
+        return result;
+    } else {
+        static_assert(!std::is_same_v<Size, no_size_model>,
+                      "crushprob: a scene whose force or strength depends on size needs a size model");
+        const Size& size = sc.size;
+        index_cuts<Real> cuts;
+        for (const Real& b : size.break_points()) cuts.push(b);
+        std::size_t evaluations = 0;
+        bool within_domain = true;
+        force_at<Force, Real> g(sc.force, Real(0));
+
+        if constexpr (Strength::dependence == strength_dependence::deterministic_given_radius) {
+            // Eq. 15: the strength integral collapses onto Φ(R).
+            add_break_crossings(cuts, sc.force, sc.strength, size, mean_force);
+            cuts.sort_unique();
+            auto log_integrand = [&](const Real& index) {
+                const Real x = sc.strength.strength(size.radius(index)) / mean_force;
+                g.rebind(index);
+                if (x < g.domain_lower()) within_domain = false;
+                ++evaluations;
+                const Real density = size.pdf(index);
+                if (!(density > 0)) return -inf;
+                return log(density) + g.log_survival(x);
+            };
+            const auto outer = integrate_over_index<N>(log_integrand, cuts, tolerance);
+            result.evaluations = evaluations;
+            result.within_domain = within_domain;
+            finish(result, outer.log_value, outer.rel_error);
+            return result;
+        } else {
+            // Eq. 13: strength integral inside the size integral; the tolerance is
+            // shared so that the inner errors, compounded, stay within it.
+            cuts.sort_unique();
+            const Real inner_tolerance = tolerance / 4;
+            Real worst_inner_error = 0;
+            auto log_integrand = [&](const Real& index) {
+                const Real density = size.pdf(index);
+                if (!(density > 0)) return -inf;
+                g.rebind(index);
+                const strength_at<Strength, Real> h(sc.strength, size.radius(index));
+                const auto inner = strength_integral<N>(g, h, mean_force, inner_tolerance);
+                evaluations += inner.evaluations;
+                within_domain = within_domain && inner.within_domain;
+                worst_inner_error = std::max(worst_inner_error, inner.rel_error);
+                return log(density) + inner.log_value;
+            };
+            const auto outer = integrate_over_index<N>(log_integrand, cuts, Real(tolerance / 2));
+            result.evaluations = evaluations;
+            result.within_domain = within_domain;
+            finish(result, outer.log_value, Real(outer.rel_error + worst_inner_error));
+            return result;
+        }
+    }
 }
 
 }  // namespace detail
@@ -257,69 +617,11 @@ Real log_scale(LogIntegrand&& log_f, const std::vector<Real>& cuts) {
 template <class Force, class Strength, class Size, class Real = typename Force::real_type>
 probability_result<Real> crush_probability(const scene<Force, Strength, Size>& sc, const Real& mean_force,
                                            const evaluation_options<Real>& options = {}) {
-    using std::log;
     detail::require_mean_force(mean_force);
     detail::require_tolerance(options.relative_tolerance);
-    probability_result<Real> result;
-    constexpr bool has_size = !std::is_same_v<Size, no_size_model>;
-
-    if constexpr (!detail::needs_size_integral<Force, Strength>) {
-        // Eqs. 5/6: one integral over strength; any size model is irrelevant.
-        const detail::strength_at<Strength, Real> strength{sc.strength, Real(0)};
-        auto inner = detail::strength_integral(sc.force, strength, mean_force, Real(0), options.relative_tolerance);
-        result.evaluations = inner.evaluations;
-        result.within_domain = inner.within_domain;
-        detail::finish(result, inner.log_value, inner.rel_error);
-        return result;
-    } else {
-        static_assert(has_size, "crushprob: a scene whose force or strength depends on size needs a size model");
-        const Size& size = sc.size;
-        std::vector<Real> cuts{Real(0), Real(1)};
-        for (const Real& b : size.break_points()) cuts.push_back(b);
-        std::size_t evaluations = 0;
-        bool within_domain = true;
-        Real worst_inner_error = 0;
-
-        if constexpr (Strength::dependence == strength_dependence::deterministic_given_radius) {
-            // Eq. 15: the strength integral collapses onto Φ(R).
-            for (const Real& c : detail::deterministic_break_crossings(sc.force, sc.strength, size, mean_force))
-                cuts.push_back(c);
-            auto log_integrand = [&](const Real& index) {
-                const Real x = sc.strength.strength(size.radius(index)) / mean_force;
-                if (x < sc.force.domain_lower()) within_domain = false;
-                ++evaluations;
-                const Real density = size.pdf(index);
-                if (!(density > 0)) return -std::numeric_limits<Real>::infinity();
-                return log(density) + detail::force_log_survival(sc.force, x, index);
-            };
-            const Real shift = detail::log_scale<Real>(log_integrand, cuts);
-            auto outer = detail::integrate_log_pieces<Real>(log_integrand, cuts, shift, options.relative_tolerance);
-            result.evaluations = evaluations;
-            result.within_domain = within_domain;
-            detail::finish(result, outer.log_value, outer.rel_error);
-            return result;
-        } else {
-            // Eq. 13: strength integral inside the size integral.
-            const Real inner_tolerance = options.relative_tolerance / 4;
-            auto log_integrand = [&](const Real& index) {
-                const Real density = size.pdf(index);
-                if (!(density > 0)) return -std::numeric_limits<Real>::infinity();
-                const detail::strength_at<Strength, Real> strength{sc.strength, size.radius(index)};
-                auto inner = detail::strength_integral(sc.force, strength, mean_force, index, inner_tolerance);
-                evaluations += inner.evaluations;
-                within_domain = within_domain && inner.within_domain;
-                worst_inner_error = std::max(worst_inner_error, inner.rel_error);
-                return log(density) + inner.log_value;
-            };
-            const Real shift = detail::log_scale<Real>(log_integrand, cuts);
-            auto outer = detail::integrate_log_pieces<Real>(log_integrand, cuts, shift,
-                                                            Real(options.relative_tolerance / 2));
-            result.evaluations = evaluations;
-            result.within_domain = within_domain;
-            detail::finish(result, outer.log_value, Real(outer.rel_error + worst_inner_error));
-            return result;
-        }
-    }
+    return detail::with_kronrod_order(options.relative_tolerance, [&](auto order) {
+        return detail::crush_probability_with<decltype(order)::value>(sc, mean_force, options.relative_tolerance);
+    });
 }
 
 /// Eq. 8 in closed form: an exponential tail with a power-law strength k Φ^n on
@@ -331,33 +633,54 @@ template <class Real, class Size>
 probability_result<Real> crush_probability(const scene<exponential_tail_force<Real>, power_law_strength<Real>, Size>& sc,
                                            const Real& mean_force, const evaluation_options<Real>& options = {}) {
     using std::log;
+    using std::sqrt;
     detail::require_mean_force(mean_force);
     detail::require_tolerance(options.relative_tolerance);
     const auto& force = sc.force;
     const auto& strength = sc.strength;
     const Real order = strength.exponent() + 1;
     if (!(order > 0)) {
-        auto generic = make_scene(force, strength);
-        return crush_probability<exponential_tail_force<Real>, power_law_strength<Real>, no_size_model, Real>(
-            generic, mean_force, options);
+        const auto generic = make_scene(force, strength);
+        return detail::with_kronrod_order(options.relative_tolerance, [&](auto n) {
+            return detail::crush_probability_with<decltype(n)::value>(generic, mean_force, options.relative_tolerance);
+        });
     }
     probability_result<Real> result;
-    const Real t_lo = force.beta() * strength.lower() / mean_force;
-    const Real t_hi = force.beta() * strength.upper() / mean_force;
-    Real log_gamma_difference;
-    if (boost::math::gamma_p(order, t_hi) < Real(0.5)) {
-        // Both ends in the lower region: γ(s, t_hi) − γ(s, t_lo) loses nothing there.
-        const Real lgamma_order = boost::math::lgamma(order);
-        log_gamma_difference = log_diff_exp(Real(log(boost::math::gamma_p(order, t_hi)) + lgamma_order),
-                                            Real(log(boost::math::gamma_p(order, t_lo)) + lgamma_order));
-    } else {
-        log_gamma_difference =
-            log_diff_exp(log_upper_incomplete_gamma(order, t_lo), log_upper_incomplete_gamma(order, t_hi));
-    }
-    const Real log_value = log(strength.k() * force.alpha() / force.beta()) +
-                           order * log(mean_force / force.beta()) + log_gamma_difference;
     result.evaluations = 2;
     result.within_domain = strength.lower() / mean_force >= force.domain_lower();
+    const Real t_lo = force.beta() * strength.lower() / mean_force;
+    const Real t_hi = force.beta() * strength.upper() / mean_force;
+    Real log_value;
+    if (order == Real(0.5)) {
+        // Γ(1/2, t) = √π erfc(√t). Where erfc(√t_lo) is a normal number and the
+        // upper end takes off at most half of it, the plain difference loses at most
+        // one bit, and P is its product with constants: no logarithm of special
+        // functions, no incomplete gamma.
+        const Real e_lo = detail::fast_erfc(Real(sqrt(t_lo)));
+        const Real e_hi = detail::fast_erfc(Real(sqrt(t_hi)));
+        if (e_lo >= detail::safe_log_threshold<Real>() && e_hi <= e_lo / 2) {
+            const Real value = strength.k() * force.alpha() * boost::math::constants::root_pi<Real>() *
+                               sqrt(Real(mean_force / force.beta())) / force.beta() * (e_lo - e_hi);
+            log_value = log(value);
+        } else {
+            log_value = log(strength.k() * force.alpha() / force.beta()) + order * log(mean_force / force.beta()) +
+                        log(boost::math::constants::root_pi<Real>()) +
+                        log_erfc_difference(Real(sqrt(t_lo)), Real(sqrt(t_hi)));
+        }
+    } else {
+        Real log_gamma_difference;
+        if (boost::math::gamma_p(order, t_hi) < Real(0.5)) {
+            // Both ends in the lower region: γ(s, t_hi) − γ(s, t_lo) loses nothing there.
+            const Real lgamma_order = boost::math::lgamma(order);
+            log_gamma_difference = log_diff_exp(Real(log(boost::math::gamma_p(order, t_hi)) + lgamma_order),
+                                                Real(log(boost::math::gamma_p(order, t_lo)) + lgamma_order));
+        } else {
+            log_gamma_difference =
+                log_diff_exp(log_upper_incomplete_gamma(order, t_lo), log_upper_incomplete_gamma(order, t_hi));
+        }
+        log_value = log(strength.k() * force.alpha() / force.beta()) + order * log(mean_force / force.beta()) +
+                    log_gamma_difference;
+    }
     // Rounding of a few special functions whose arguments carry ε-relative errors:
     // ln P is accurate to about ε|ln P| absolute, which is P's relative error.
     const Real rel_error = 16 * boost::math::tools::epsilon<Real>() * (1 + (log_value < 0 ? -log_value : log_value));

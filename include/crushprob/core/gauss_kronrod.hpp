@@ -1,0 +1,157 @@
+#ifndef CRUSHPROB_CORE_GAUSS_KRONROD_HPP
+#define CRUSHPROB_CORE_GAUSS_KRONROD_HPP
+
+/// \file
+/// Globally adaptive Gauss–Kronrod quadrature on a fixed-capacity set of
+/// panels: no heap allocation per integral, node tables built once per real
+/// type, and pieces (split at kinks, graded towards a decaying end) added by
+/// the caller before the refinement.
+///
+/// The error of a panel is |K − G|, the difference of the Kronrod rule and its
+/// embedded Gauss rule, taken raw: it measures the error of the Gauss result,
+/// so it bounds the error of the Kronrod result that is returned by a wide
+/// margin on smooth integrands (QUADPACK's rescaled estimate is smaller, and
+/// can fall below the true error).
+
+#include <boost/math/quadrature/gauss.hpp>
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/tools/precision.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+namespace crushprob {
+namespace detail {
+
+/// The N-point Kronrod rule on [−1, 1] with the weights of its embedded
+/// (N−1)/2-point Gauss rule (zero at the Kronrod-only nodes), unfolded from
+/// Boost.Math's half tables once per real type.
+template <class Real, unsigned N>
+struct kronrod_rule {
+    std::array<Real, N> node{}, kronrod{}, gauss{};
+
+    static const kronrod_rule& get() {
+        static const kronrod_rule rule;
+        return rule;
+    }
+
+private:
+    kronrod_rule() {
+        using gk = boost::math::quadrature::gauss_kronrod<Real, N>;
+        using g = boost::math::quadrature::gauss<Real, (N - 1) / 2>;
+        const auto& x = gk::abscissa();
+        const auto& wk = gk::weights();
+        const auto& wg = g::weights();
+        // Boost's layout: x[0] = 0; the Gauss nodes are the even indices when the
+        // Gauss order is odd and the odd ones when it is even.
+        const unsigned gauss_parity = ((N - 1) / 2) & 1 ? 0 : 1;
+        unsigned k = 0;
+        node[k] = x[0];
+        kronrod[k] = wk[0];
+        gauss[k] = gauss_parity == 0 ? wg[0] : Real(0);
+        ++k;
+        for (unsigned i = 1; i < x.size(); ++i) {
+            const Real w = (i & 1) == gauss_parity ? Real(wg[i / 2]) : Real(0);
+            for (int sign : {-1, 1}) {
+                node[k] = sign * x[i];
+                kronrod[k] = wk[i];
+                gauss[k] = w;
+                ++k;
+            }
+        }
+    }
+};
+
+template <class Real>
+struct panel {
+    Real a = 0, b = 0, value = 0, error = 0;
+};
+
+/// Panels of one integral, each integrated by the N-point Kronrod rule; up to
+/// Capacity of them. `add` integrates a panel, `refine` bisects the panel of
+/// largest error until the summed error meets the tolerance or the set is full.
+template <class Real, unsigned N = 15, std::size_t Capacity = 64>
+class panel_set {
+public:
+    template <class F>
+    void add(F& f, const Real& a, const Real& b) {
+        if (!(b > a)) return;
+        const panel<Real> p = integrate(f, a, b);
+        if (count_ < Capacity) {
+            panels_[count_++] = p;
+        } else {
+            // Full: the panel still counts, it just cannot be refined.
+            frozen_value_ += p.value;
+            frozen_error_ += p.error;
+        }
+    }
+
+    /// Bisects until Σ error + extra_error ≤ tolerance · |Σ value + extra_value|
+    /// (or full): the extras are parts of the integral computed elsewhere.
+    template <class F>
+    void refine(F& f, const Real& relative_tolerance, const Real& extra_value = Real(0),
+                const Real& extra_error = Real(0)) {
+        using std::abs;
+        while (count_ < Capacity) {
+            Real sum = extra_value + frozen_value_, error = extra_error + frozen_error_;
+            std::size_t worst = 0;
+            for (std::size_t k = 0; k < count_; ++k) {
+                sum += panels_[k].value;
+                error += panels_[k].error;
+                if (panels_[k].error > panels_[worst].error) worst = k;
+            }
+            if (count_ == 0 || error <= relative_tolerance * abs(sum)) return;
+            const panel<Real> old = panels_[worst];
+            const Real mid = (old.a + old.b) / 2;
+            if (!(mid > old.a && mid < old.b)) return;  // no room left between representable points
+            panels_[worst] = integrate(f, old.a, mid);
+            panels_[count_++] = integrate(f, mid, old.b);
+        }
+    }
+
+    Real value() const {
+        Real sum = frozen_value_;
+        for (std::size_t k = 0; k < count_; ++k) sum += panels_[k].value;
+        return sum;
+    }
+    Real error() const {
+        Real sum = frozen_error_;
+        for (std::size_t k = 0; k < count_; ++k) sum += panels_[k].error;
+        return sum;
+    }
+    std::size_t evaluations() const { return evaluations_; }
+    std::size_t size() const { return count_; }
+
+private:
+    template <class F>
+    panel<Real> integrate(F& f, const Real& a, const Real& b) {
+        using std::abs;
+        const auto& rule = kronrod_rule<Real, N>::get();
+        const Real centre = (a + b) / 2;
+        const Real half = (b - a) / 2;
+        Real k_sum = 0, g_sum = 0;
+        for (unsigned i = 0; i < N; ++i) {
+            const Real value = f(Real(centre + half * rule.node[i]));
+            k_sum += rule.kronrod[i] * value;
+            g_sum += rule.gauss[i] * value;
+        }
+        evaluations_ += N;
+        panel<Real> p;
+        p.a = a;
+        p.b = b;
+        p.value = half * k_sum;
+        p.error = half * abs(k_sum - g_sum);
+        return p;
+    }
+
+    std::array<panel<Real>, Capacity> panels_{};
+    Real frozen_value_ = 0, frozen_error_ = 0;
+    std::size_t count_ = 0;
+    std::size_t evaluations_ = 0;
+};
+
+}  // namespace detail
+}  // namespace crushprob
+
+#endif
