@@ -2,12 +2,16 @@
 //   crushprob curve SCENE.json --fbar 10,20,80 [--tol 1e-12]
 //   crushprob curve SCENE.json --fbar-range 10:300:100 [--tol 1e-12]
 // prints CSV: F_mean,P,log10_P,abs_error,evaluations,valid
+//   crushprob bench SCENE.json --fbar-range 10:300:100000 [--tol 1e-12]
+// times P over the grid and prints ns per point and evaluations per point.
 
 #include <crushprob/io/scene_file.hpp>
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -40,6 +44,43 @@ std::vector<double> range_points(const range_spec& r) {
     return points;
 }
 
+/// Times passes of P over `fbar` and prints their median cost per point. CPU time
+/// of the process, not wall time, so that other jobs on the machine count less;
+/// as many passes (up to 5) as fit in about two seconds after the first.
+void run_bench(const crushprob::io::scene_description& scene, const std::vector<double>& fbar,
+               const crushprob::evaluation_options<double>& options, const std::string& path) {
+    std::size_t evaluations = 0, invalid = 0;
+    double worst_error = 0;
+    std::vector<double> seconds;
+    auto pass = [&](bool record) {
+        double sink = 0;
+        const std::clock_t start = std::clock();
+        for (double f : fbar) {
+            const auto r = crushprob::io::crush_probability(scene, f, options);
+            sink += r.log_value;
+            if (record) {
+                evaluations += r.evaluations;
+                invalid += !r.valid;
+                worst_error = std::max(worst_error, r.rel_error);
+            }
+        }
+        seconds.push_back(double(std::clock() - start) / CLOCKS_PER_SEC);
+        return sink;
+    };
+    double sink = pass(true);
+    const int more = seconds[0] > 0 ? int(std::min(4.0, 2.0 / seconds[0])) : 4;
+    for (int k = 0; k < more; ++k) sink += pass(false);
+    std::sort(seconds.begin(), seconds.end());
+    const double median = seconds[seconds.size() / 2];
+    const double n = double(fbar.size());
+    std::printf("scene: %s\npoints: %zu (F_mean %g to %g N)\ntolerance: %g\n", path.c_str(), fbar.size(), fbar.front(),
+                fbar.back(), options.relative_tolerance);
+    std::printf("ns_per_point: %.1f (median of %zu passes, CPU time)\n", median * 1e9 / n, seconds.size());
+    std::printf("evaluations_per_point: %.1f\n", double(evaluations) / n);
+    std::printf("largest_estimated_rel_error: %.3g\ninvalid_points: %zu\n", worst_error, invalid);
+    if (!std::isfinite(sink)) std::printf("note: some ln P are not finite\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,6 +98,11 @@ int main(int argc, char** argv) {
     list->excludes(range);
     curve->add_option("--tol", tolerance, "requested relative tolerance of P")->capture_default_str();
 
+    auto* bench = app.add_subcommand("bench", "time P(F_mean) of a scene: ns and model evaluations per point");
+    bench->add_option("scene", scene_path, "scene file (JSON)")->required();
+    bench->add_option("--fbar-range", fbar_range, "FIRST:LAST:COUNT evenly spaced F_mean [N]")->required();
+    bench->add_option("--tol", tolerance, "requested relative tolerance of P")->capture_default_str();
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (!fbar_range.empty()) fbar = range_points(parse_range(fbar_range));
@@ -64,6 +110,10 @@ int main(int argc, char** argv) {
         const auto scene = crushprob::io::read_scene_file(scene_path);
         crushprob::evaluation_options<double> options;
         options.relative_tolerance = tolerance;
+        if (bench->parsed()) {
+            run_bench(scene, fbar, options, scene_path);
+            return 0;
+        }
         std::printf("F_mean,P,log10_P,abs_error,evaluations,valid\n");
         for (double f : fbar) {
             const auto r = crushprob::io::crush_probability(scene, f, options);

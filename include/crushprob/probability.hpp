@@ -22,6 +22,8 @@
 #include <crushprob/force/exponential_tail.hpp>
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/size/uniform_radius.hpp>
+#include <crushprob/strength/characteristic_stress.hpp>
 #include <crushprob/strength/dependence.hpp>
 #include <crushprob/strength/power_law.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
@@ -158,9 +160,28 @@ struct bound_force {
     Real domain_lower() const { return model.domain_lower(); }
 };
 
+template <class Force, class Real, class = void>
+struct has_direct_pdf : std::false_type {};
+template <class Force, class Real>
+struct has_direct_pdf<Force, Real, std::void_t<decltype(std::declval<const Force&>().tail(Real(0), Real(0)))>>
+    : std::true_type {};
+
 template <class Force, class Real>
 struct force_at : bound_force<Force, Real> {
     using bound_force<Force, Real>::bound_force;
+};
+
+/// User pdfs: g itself (its logarithm would only be exponentiated again), and
+/// the tail ∫_x^∞ g by exp–sinh at the tolerance the caller needs rather than
+/// the model's near-ε one.
+template <class Real, class Pdf>
+struct force_at<callable_force<Real, Pdf>, Real> : bound_force<callable_force<Real, Pdf>, Real> {
+    using bound_force<callable_force<Real, Pdf>, Real>::bound_force;
+    using bound_force<callable_force<Real, Pdf>, Real>::model;
+    Real pdf(const Real& x) const { return model.pdf(x); }
+    quadrature_result<Real> tail(const Real& x, const Real& tolerance) const {
+        return integrate_exp_sinh<Real>([&](const Real& f) { return model.pdf(f); }, x, tolerance);
+    }
 };
 
 /// Eq. 1: for integer b the incomplete gamma of the survival is a finite sum of
@@ -323,23 +344,28 @@ private:
     }
 };
 
-/// The Kronrod order a tolerance needs: 15 points per panel down to 1e-10, 31
-/// to 1e-20 (double's floor), 61 beyond (multiprecision references).
+/// The Kronrod order a tolerance needs: 15 points per panel down to 1e-7, 31
+/// to 1e-20 (double's floor), 61 beyond (multiprecision references). Measured on
+/// the paper's scenes: below 1e-7 the 15-point panels split so often that the
+/// 31-point ones cost fewer evaluations.
 template <class Real, class Body>
 decltype(auto) with_kronrod_order(const Real& tolerance, Body&& body) {
-    if (tolerance >= Real(1e-10)) return body(std::integral_constant<unsigned, 15>{});
+    if (tolerance >= Real(1e-7)) return body(std::integral_constant<unsigned, 15>{});
     if (tolerance >= Real(1e-20)) return body(std::integral_constant<unsigned, 31>{});
     return body(std::integral_constant<unsigned, 61>{});
 }
 
-/// Decay length of a log-integrand at a: 1/(−d ln f/dx) by a one-sided
-/// difference, or `fallback` where f does not decay there.
+/// Decay length of a log-integrand at the left end a of a piece [a, b]:
+/// 1/(−d ln f/dx) by a difference just inside the piece (the value at a itself
+/// may belong to the regime on the other side of a kink), or `fallback` where f
+/// does not decay there.
 template <class Real, class LogF>
-Real decay_length(LogF&& log_f, const Real& a, const Real& fallback) {
+Real decay_length(LogF&& log_f, const Real& a, const Real& b, const Real& fallback) {
     using std::abs;
-    const Real step = Real(1e-4) * (1 + abs(a));
-    const Real here = log_f(a);
-    const Real there = log_f(Real(a + step));
+    Real step = Real(1e-4) * (1 + abs(a));
+    if (b - a < 8 * step) step = (b - a) / 8;
+    const Real here = log_f(Real(a + step));
+    const Real there = log_f(Real(a + 2 * step));
     const Real slope = (here - there) / step;
     if (!(slope > 0) || !(boost::math::isfinite)(slope)) return fallback;
     return 1 / slope;
@@ -367,6 +393,30 @@ Real add_graded(Panels& panels, F& f, const Real& a, const Real& b, const Real& 
     return Real(-1);
 }
 
+/// ln of the scale of the by-parts integrand: S(x_lo), which bounds the integral
+/// divided by the strength's mass. Where S is itself a quadrature, the largest of
+/// ln g at a few points instead (only the range of the scaled values matters),
+/// and S(x_lo) only when g vanishes at all of them.
+template <class ForceAt, class Real>
+Real integrand_scale(const ForceAt& g, const Real& x_lo, const Real& x_hi, std::size_t& evaluations) {
+    if constexpr (ForceAt::cheap_survival) {
+        ++evaluations;
+        return g.log_survival(x_lo);
+    } else {
+        const Real inf = std::numeric_limits<Real>::infinity();
+        const Real end = x_hi < inf ? x_hi : Real(x_lo + 4);
+        Real best = -inf;
+        for (int k = 0; k <= 4; ++k) {
+            const Real v = g.log_pdf(Real(x_lo + (end - x_lo) * k / 4));
+            if (v > best) best = v;
+        }
+        evaluations += 5;
+        if (best > -inf) return best;
+        ++evaluations;
+        return g.log_survival(x_lo);
+    }
+}
+
 /// ∫ h(Φ) S(Φ/F̄ | I) dΦ, integrated by parts into ∫ g(x | I) H(x F̄) dx over
 /// x ∈ [Φ_lo/F̄, Φ_hi/F̄] plus mass·S(Φ_hi/F̄ | I): the pdf g and the strength cdf H
 /// are cheaper than the survival and the quantile the direct form needs, and H
@@ -376,8 +426,8 @@ Real add_graded(Panels& panels, F& f, const Real& a, const Real& b, const Real& 
 /// are graded from their left end by the force's decay length, and the range is
 /// cut where mass·(S(x) − S(x_hi)), which bounds the rest, is negligible.
 template <unsigned N, class Real, class ForceAt, class StrengthAt>
-log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, const Real& mean_force,
-                                     const Real& tolerance) {
+log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h, const Real& mean_force,
+                                          const Real& tolerance) {
     using std::exp;
     using std::log;
     log_integral<Real> out;
@@ -387,23 +437,37 @@ log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, cons
     const Real mass = h.mass();
     out.within_domain = x_lo >= g.domain_lower();
     std::size_t evaluations = 0;
-    const Real shift = ForceAt::cheap_survival ? g.log_survival(x_lo) : g.log_pdf(x_lo);
-    ++evaluations;
+    const Real shift = integrand_scale(g, x_lo, x_hi, evaluations);
     if (shift == -inf) {
         out.evaluations = evaluations;
         return out;
     }
+    constexpr bool direct = has_direct_pdf<ForceAt, Real>::value;
+    const Real inverse_scale = direct ? Real(exp(-shift)) : Real(0);
     auto f = [&](const Real& x) {
         ++evaluations;
-        const Real log_g = g.log_pdf(x);
-        if (log_g == -inf) return Real(0);
-        return exp(log_g - shift) * (h.cdf(Real(x * mean_force)) / mass);
+        const Real cdf = h.cdf(Real(x * mean_force)) / mass;
+        if constexpr (direct) {
+            return g.pdf(x) * inverse_scale * cdf;
+        } else {
+            const Real log_g = g.log_pdf(x);
+            if (log_g == -inf) return Real(0);
+            return exp(log_g - shift) * cdf;
+        }
     };
-    // The closed-form end term mass·S(x_hi), scaled like the integrand.
-    Real tail = 0;
+    // The end term mass·S(x_hi), scaled like the integrand: closed form, or for a
+    // user pdf a quadrature whose error joins the total.
+    Real tail = 0, tail_error = 0;
     if (x_hi < inf) {
-        tail = exp(g.log_survival(x_hi) - shift);
-        ++evaluations;
+        if constexpr (direct) {
+            const auto t = g.tail(x_hi, Real(tolerance / 4));
+            tail = t.value * inverse_scale;
+            tail_error = t.abs_error * inverse_scale;
+            evaluations += t.evaluations;
+        } else {
+            tail = exp(g.log_survival(x_hi) - shift);
+            ++evaluations;
+        }
     }
     auto remainder = [&](const Real& x) -> Real {
         if (!ForceAt::cheap_survival && x_hi < inf) return Real(-1);
@@ -421,20 +485,51 @@ log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, cons
         if (!(b > a)) continue;
         auto log_g = [&](const Real& x) { ++evaluations; return g.log_pdf(x); };
         const Real span = b < inf ? Real(b - a) : Real(1 + a);
-        const Real first = Real(N == 15 ? 4 : 8) * decay_length(log_g, a, span);
+        const Real first = Real(N == 15 ? 4 : 8) * decay_length(log_g, a, b, span);
         const Real bound = add_graded(panels, f, a, b, first, tail, tolerance, remainder);
         if (bound >= 0) {
             truncation = bound;
             break;
         }
     }
-    panels.refine(f, tolerance, tail, truncation);
+    panels.refine(f, tolerance, tail, Real(truncation + tail_error));
     const Real sum = panels.value() + tail;
     out.evaluations = evaluations;
     if (!(sum > 0)) return out;
     out.log_value = shift + log(mass) + log(sum);
-    out.rel_error = (panels.error() + truncation) / sum;
+    out.rel_error = (panels.error() + truncation + tail_error) / sum;
     return out;
+}
+
+/// The size model at the quadrature nodes. The generic one forwards to the
+/// model, checks included.
+template <class Size, class Real>
+struct size_at {
+    const Size& model;
+    explicit size_at(const Size& m) : model(m) {}
+    Real radius(const Real& index) const { return model.radius(index); }
+    Real pdf(const Real& index) const { return model.pdf(index); }
+};
+
+/// Uniform radii: R affine in I and k = 1. The nodes lie in [0, 1] by
+/// construction, so the model's argument checks, a good part of the cost of a
+/// node of Eq. 15, are left out.
+template <class Real>
+struct size_at<uniform_radius<Real>, Real> {
+    Real r_min, width;
+    explicit size_at(const uniform_radius<Real>& m) : r_min(m.radius_min()), width(m.radius_max() - m.radius_min()) {}
+    Real radius(const Real& index) const { return r_min + index * width; }
+    Real pdf(const Real&) const { return Real(1); }
+};
+
+/// Φ(R) of a deterministic strength; 4σR² for the characteristic stress
+/// without the model's check of R (a node's radius is positive by construction).
+template <class Strength, class Real>
+Real deterministic_strength(const Strength& strength, const Real& radius) {
+    if constexpr (std::is_same_v<Strength, characteristic_stress_strength<Real>>)
+        return 4 * strength.sigma() * radius * radius;
+    else
+        return strength.strength(radius);
 }
 
 /// Cuts of the size integral: at most this many interior radius indices.
@@ -451,16 +546,43 @@ struct index_cuts {
     }
 };
 
+/// Adds the real roots of a I² + b I + c in (0, 1), by the form of the quadratic
+/// formula that does not cancel (q = −(b + sign(b)√D)/2, roots q/a and c/q).
+template <class Real>
+void add_quadratic_roots(index_cuts<Real>& cuts, const Real& a, const Real& b, const Real& c) {
+    using std::sqrt;
+    const Real discriminant = b * b - 4 * a * c;
+    if (!(discriminant >= 0)) return;
+    const Real q = -(b + (b < 0 ? -sqrt(discriminant) : sqrt(discriminant))) / 2;
+    if (a != 0) cuts.push(q / a);
+    if (q != 0) cuts.push(c / q);
+}
+
 /// Adds the radius indices in (0, 1) where Φ(R(I))/F̄ crosses the force's regime
-/// break: sign changes over a fixed sampling, each polished by TOMS 748.
+/// break. For Eq. 15's models, Φ = 4σR² with R affine in I and a break affine in
+/// I, the distance is a quadratic in I whose roots are solved for; otherwise sign
+/// changes over a fixed sampling, each polished by TOMS 748.
 template <class Real, class Force, class Strength, class Size>
 void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Strength& strength, const Size& size,
                          const Real& mean_force) {
     if constexpr (has_break_point<Force, Real>::value) {
+        const size_at<Size, Real> sizes(size);
         auto distance = [&](const Real& index) {
             const Real f_break = force_break_point(force, index);
-            return strength.strength(size.radius(index)) / mean_force - f_break;
+            return deterministic_strength(strength, sizes.radius(index)) / mean_force - f_break;
         };
+        constexpr bool quadratic = std::is_same_v<Force, two_regime_force<Real>> &&
+                                   std::is_same_v<Strength, characteristic_stress_strength<Real>> &&
+                                   std::is_same_v<Size, uniform_radius<Real>>;
+        if constexpr (quadratic) {
+            const Real b0 = force.break_point(Real(0)), b1 = force.break_point(Real(1));
+            if (b0 > 0 && b1 > 0) {  // break_point is −1 where f* ≤ 0: affine only when both are real breaks
+                add_quadratic_roots(cuts, 4 * strength.sigma() * sizes.width * sizes.width / mean_force,
+                                    Real(8 * strength.sigma() * sizes.r_min * sizes.width / mean_force - (b1 - b0)),
+                                    Real(4 * strength.sigma() * sizes.r_min * sizes.r_min / mean_force - b0));
+                return;
+            }
+        }
         const int samples = 64;
         Real previous_index = 0;
         Real previous = distance(previous_index);
@@ -487,8 +609,13 @@ void finish(probability_result<Real>& result, const Real& log_value, const Real&
     using std::exp;
     result.log_value = log_value;
     result.value = exp(log_value);
-    // A quadrature whose last two levels agree reports zero; rounding is never below a few ε.
-    const Real rounding = 8 * boost::math::tools::epsilon<Real>();
+    // A quadrature can report an error below rounding; ln P is never better than
+    // some ε times its own size (the scale shift carries that absolute error, and
+    // model constants such as a normalised d are themselves rounded): measured
+    // against 50 digits (tests/unit/test_fast_paths.cpp) up to ~40ε(1 + |ln P|).
+    using std::abs;
+    const Real size = (boost::math::isfinite)(log_value) ? Real(abs(log_value)) : Real(0);
+    const Real rounding = 64 * boost::math::tools::epsilon<Real>() * (1 + size);
     result.rel_error = rel_error > rounding ? rel_error : rounding;
     result.abs_error = result.rel_error * result.value;
     result.valid = result.within_domain && !(result.value > 1);
@@ -505,7 +632,7 @@ void require_mean_force(const Real& mean_force) {
 /// with size, or rising), each piece graded from its left end by the
 /// integrand's decay length.
 template <unsigned N, class Real, class LogF>
-log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cuts, const Real& tolerance) {
+log_integral<Real> integrate_over_index_with(LogF&& log_f, const index_cuts<Real>& cuts, const Real& tolerance) {
     using std::exp;
     using std::log;
     const Real inf = std::numeric_limits<Real>::infinity();
@@ -523,7 +650,11 @@ log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cu
     for (std::size_t k = 0; k <= cuts.count; ++k) {
         const Real b = k < cuts.count ? cuts.at[k] : Real(1);
         if (b > a) {
-            const Real first = Real(N == 15 ? 4 : 8) * decay_length(log_f, a, Real(b - a));
+            // Over the whole range the ends fall by under 8 e-folds: one panel, no
+            // grading, and no difference quotient to pay for (for Eq. 13 each
+            // evaluation here is a strength integral).
+            const bool flat = cuts.count == 0 && left - right < 8 && right - left < 8;
+            const Real first = flat ? Real(1) : Real(N == 15 ? 4 : 8) * decay_length(log_f, a, b, Real(b - a));
             add_graded(panels, f, a, b, first, Real(0), tolerance, no_bound);
         }
         a = b;
@@ -536,9 +667,25 @@ log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cu
     return out;
 }
 
-/// P(F̄) with N-point Kronrod panels (see with_kronrod_order).
-template <unsigned N, class Force, class Strength, class Size, class Real>
-probability_result<Real> crush_probability_with(const scene<Force, Strength, Size>& sc, const Real& mean_force,
+template <class Real, class ForceAt, class StrengthAt>
+log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, const Real& mean_force,
+                                     const Real& tolerance) {
+    return with_kronrod_order(tolerance, [&](auto n) {
+        return strength_integral_with<decltype(n)::value>(g, h, mean_force, tolerance);
+    });
+}
+
+template <class Real, class LogF>
+log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cuts, const Real& tolerance) {
+    return with_kronrod_order(tolerance, [&](auto n) {
+        return integrate_over_index_with<decltype(n)::value>(log_f, cuts, tolerance);
+    });
+}
+
+/// P(F̄) of any scene: the integrals its models leave, each with the Kronrod
+/// order its own share of the tolerance wants.
+template <class Force, class Strength, class Size, class Real>
+probability_result<Real> crush_probability_generic(const scene<Force, Strength, Size>& sc, const Real& mean_force,
                                                 const Real& tolerance) {
     using std::log;
     const Real inf = std::numeric_limits<Real>::infinity();
@@ -547,7 +694,7 @@ probability_result<Real> crush_probability_with(const scene<Force, Strength, Siz
         // Eqs. 5/6: one integral over strength; any size model is irrelevant.
         const force_at<Force, Real> g(sc.force, Real(0));
         const strength_at<Strength, Real> h(sc.strength, Real(0));
-        const auto inner = strength_integral<N>(g, h, mean_force, tolerance);
+        const auto inner = strength_integral(g, h, mean_force, tolerance);
         result.evaluations = inner.evaluations;
         result.within_domain = inner.within_domain;
         finish(result, inner.log_value, inner.rel_error);
@@ -555,19 +702,19 @@ probability_result<Real> crush_probability_with(const scene<Force, Strength, Siz
     } else {
         static_assert(!std::is_same_v<Size, no_size_model>,
                       "crushprob: a scene whose force or strength depends on size needs a size model");
-        const Size& size = sc.size;
+        const size_at<Size, Real> size(sc.size);
         index_cuts<Real> cuts;
-        for (const Real& b : size.break_points()) cuts.push(b);
+        for (const Real& b : sc.size.break_points()) cuts.push(b);
         std::size_t evaluations = 0;
         bool within_domain = true;
         force_at<Force, Real> g(sc.force, Real(0));
 
         if constexpr (Strength::dependence == strength_dependence::deterministic_given_radius) {
             // Eq. 15: the strength integral collapses onto Φ(R).
-            add_break_crossings(cuts, sc.force, sc.strength, size, mean_force);
+            add_break_crossings(cuts, sc.force, sc.strength, sc.size, mean_force);
             cuts.sort_unique();
             auto log_integrand = [&](const Real& index) {
-                const Real x = sc.strength.strength(size.radius(index)) / mean_force;
+                const Real x = deterministic_strength(sc.strength, size.radius(index)) / mean_force;
                 g.rebind(index);
                 if (x < g.domain_lower()) within_domain = false;
                 ++evaluations;
@@ -575,7 +722,7 @@ probability_result<Real> crush_probability_with(const scene<Force, Strength, Siz
                 if (!(density > 0)) return -inf;
                 return log(density) + g.log_survival(x);
             };
-            const auto outer = integrate_over_index<N>(log_integrand, cuts, tolerance);
+            const auto outer = integrate_over_index(log_integrand, cuts, tolerance);
             result.evaluations = evaluations;
             result.within_domain = within_domain;
             finish(result, outer.log_value, outer.rel_error);
@@ -591,13 +738,13 @@ probability_result<Real> crush_probability_with(const scene<Force, Strength, Siz
                 if (!(density > 0)) return -inf;
                 g.rebind(index);
                 const strength_at<Strength, Real> h(sc.strength, size.radius(index));
-                const auto inner = strength_integral<N>(g, h, mean_force, inner_tolerance);
+                const auto inner = strength_integral(g, h, mean_force, inner_tolerance);
                 evaluations += inner.evaluations;
                 within_domain = within_domain && inner.within_domain;
                 worst_inner_error = std::max(worst_inner_error, inner.rel_error);
                 return log(density) + inner.log_value;
             };
-            const auto outer = integrate_over_index<N>(log_integrand, cuts, Real(tolerance / 2));
+            const auto outer = integrate_over_index(log_integrand, cuts, Real(tolerance / 2));
             result.evaluations = evaluations;
             result.within_domain = within_domain;
             finish(result, outer.log_value, Real(outer.rel_error + worst_inner_error));
@@ -619,9 +766,7 @@ probability_result<Real> crush_probability(const scene<Force, Strength, Size>& s
                                            const evaluation_options<Real>& options = {}) {
     detail::require_mean_force(mean_force);
     detail::require_tolerance(options.relative_tolerance);
-    return detail::with_kronrod_order(options.relative_tolerance, [&](auto order) {
-        return detail::crush_probability_with<decltype(order)::value>(sc, mean_force, options.relative_tolerance);
-    });
+    return detail::crush_probability_generic(sc, mean_force, options.relative_tolerance);
 }
 
 /// Eq. 8 in closed form: an exponential tail with a power-law strength k Φ^n on
@@ -640,10 +785,7 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
     const auto& strength = sc.strength;
     const Real order = strength.exponent() + 1;
     if (!(order > 0)) {
-        const auto generic = make_scene(force, strength);
-        return detail::with_kronrod_order(options.relative_tolerance, [&](auto n) {
-            return detail::crush_probability_with<decltype(n)::value>(generic, mean_force, options.relative_tolerance);
-        });
+        return detail::crush_probability_generic(make_scene(force, strength), mean_force, options.relative_tolerance);
     }
     probability_result<Real> result;
     result.evaluations = 2;
