@@ -1,0 +1,382 @@
+// Catastrophic inputs (issue 7): parameters at the edges of double range,
+// subnormal and huge mean forces, bounds that coincide. Each case must either
+// compute P correctly (against the long double instantiation of the same scene)
+// or throw crushprob::invalid_parameter with a message naming the parameter;
+// anything else (NaN, a wrong number, another exception type) fails.
+//
+// And the closed-form paths against the generic quadrature path: the same
+// model wrapped as a plain callable.
+
+#include "stress_support.hpp"
+
+#include <crushprob/force/callable.hpp>
+#include <crushprob/size/sieve_table.hpp>
+#include <crushprob/size/truncated_lognormal.hpp>
+#include <crushprob/strength/callable.hpp>
+#include <crushprob/strength/lognormal.hpp>
+#include <crushprob/strength/uniform.hpp>
+
+#include <boost/math/special_functions/gamma.hpp>
+
+#include <cfloat>
+#include <chrono>
+#include <functional>
+#include <typeinfo>
+
+using namespace crushprob_stress;
+using crushprob::probability_result;
+
+namespace {
+
+constexpr double dbl_max = std::numeric_limits<double>::max();
+constexpr double dbl_min = std::numeric_limits<double>::min();
+constexpr double dbl_denorm = std::numeric_limits<double>::denorm_min();
+
+template <class Real>
+crushprob::power_law_strength<Real> eq3() {
+    return {Real(0.0395), Real(-0.5), Real(160), Real(640)};
+}
+template <class Real>
+crushprob::power_exponential_force<Real> eq1() {
+    return {Real(2.6), Real(53), Real(15), Real(54)};
+}
+template <class Real>
+crushprob::exponential_tail_force<Real> eq2() {
+    return {Real(247), Real(3.77), Real(2)};
+}
+template <class Real>
+crushprob::two_regime_force<Real> eq11() {
+    return {Real(0.74), Real(0.40), Real(0.34), Real(20.3), Real(-4.67), Real(-41.6), Real(0.9)};
+}
+
+enum class outcome { computed, rejected };
+
+/// Runs a scene built by `make(zero)` at `mean_force` in double and, when double
+/// computes, in long double; checks the result or the rejection.
+template <class Make>
+outcome correct_or_rejected(const std::string& label, Make make, double mean_force) {
+    SCOPED_TRACE(label);
+    std::printf("[edge] %s ...\n", label.c_str());
+    std::fflush(stdout);
+    const auto start = std::chrono::steady_clock::now();
+    probability_result<double> r;
+    try {
+        const auto sc = make(0.0);
+        r = crushprob::crush_probability(sc, mean_force);
+    } catch (const crushprob::invalid_parameter& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find("parameter '"), std::string::npos) << "unclear rejection: " << message;
+        std::printf("[edge] %-60s rejected: %s\n", label.c_str(), message.c_str());
+        return outcome::rejected;
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << label << " threw " << typeid(e).name() << " (not invalid_parameter): " << e.what();
+        return outcome::rejected;
+    }
+    EXPECT_FALSE(std::isnan(r.value) || std::isnan(r.log_value) || std::isnan(r.rel_error))
+        << "P = " << r.value << ", ln P = " << r.log_value;
+    EXPECT_GE(r.value, 0.0);
+    EXPECT_FALSE(r.log_value == std::numeric_limits<double>::infinity());
+    const double double_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("[edge]   double: P = %.17g, ln P = %.17g, rel_error %.3g, valid %d (%.3f s)\n", r.value, r.log_value,
+                r.rel_error, int(r.valid), double_seconds);
+    std::fflush(stdout);
+    // The reference is the long double instantiation: its exponent range (to
+    // 1e±4932) takes these scenes far from over- and underflow, which is what is
+    // being tested, and it costs a fraction of the 50-digit type here, where
+    // extreme arguments make the special functions slow. Its 64-bit significand
+    // judges 1e-10 with room to spare.
+    probability_result<long double> ref;
+    try {
+        crushprob::evaluation_options<long double> o;
+        o.relative_tolerance = 1e-17L;
+        ref = crushprob::crush_probability(make(0.0L), static_cast<long double>(mean_force), o);
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << label << ": double computes P = " << r.value << " but long double throws: " << e.what();
+        return outcome::computed;
+    }
+    double error = 0;
+    const long double log_ref = ref.log_value;
+    if (std::isnan(log_ref)) {
+        ADD_FAILURE() << label << ": the long double reference is NaN";
+    } else if (std::fabs(log_ref) > dbl_max) {
+        // ln P itself is beyond double: −∞ (P = 0) is the correctly rounded answer.
+        EXPECT_EQ(r.log_value, -std::numeric_limits<double>::infinity());
+        EXPECT_EQ(r.value, 0.0);
+    } else {
+        const bool normal = log_ref > std::log(1e-300) && log_ref < std::log(dbl_max);
+        error = normal ? static_cast<double>(std::fabs((r.value - ref.value) / ref.value))
+                       : static_cast<double>(std::fabs((r.log_value - log_ref) / log_ref));
+        EXPECT_LE(error, 1e-10) << "P = " << r.value << ", ln P = " << r.log_value
+                                << ", long double ln P = " << static_cast<double>(log_ref);
+    }
+    std::printf("[edge] %-60s computed: ln P = %.17g (error %.3g)\n", label.c_str(), r.log_value, error);
+    return outcome::computed;
+}
+
+template <class Force, class Strength>
+auto plain(Force force, Strength strength) {
+    return [=](auto zero) {
+        return crushprob::make_scene(force(zero), strength(zero));
+    };
+}
+
+}  // namespace
+
+TEST(Edges, ForceParametersAtTheEdgesOfDoubleRange) {
+    auto with_eq3 = [](auto force) { return plain(force, [](auto z) { return eq3<decltype(z)>(); }); };
+    auto pe = [](double a, double b, double c, double d) {
+        return [=](auto z) { using R = decltype(z); return crushprob::power_exponential_force<R>(R(a), R(b), R(c), R(d)); };
+    };
+    auto et = [](double alpha, double beta, double f_min) {
+        return [=](auto z) { using R = decltype(z); return crushprob::exponential_tail_force<R>(R(alpha), R(beta), R(f_min)); };
+    };
+    correct_or_rejected("power_exponential a=b=0, c=1 (pure exponential)", with_eq3(pe(0, 0, 1, 0)), 50);
+    correct_or_rejected("power_exponential c=1e-300", with_eq3(pe(2.6, 53, 1e-300, 54)), 50);
+    correct_or_rejected("power_exponential c=1e300", with_eq3(pe(2.6, 53, 1e300, 54)), 50);
+    correct_or_rejected("power_exponential b=1e300", with_eq3(pe(2.6, 1e300, 15, 54)), 50);
+    correct_or_rejected("power_exponential a=1e300", with_eq3(pe(1e300, 53, 15, 54)), 50);
+    correct_or_rejected("power_exponential d=1e300", with_eq3(pe(2.6, 53, 15, 1e300)), 50);
+    correct_or_rejected("power_exponential d=-1e300", with_eq3(pe(2.6, 53, 15, -1e300)), 50);
+    correct_or_rejected("power_exponential b=1e6", with_eq3(pe(2.6, 1e6, 15, 54)), 50);
+    correct_or_rejected("exponential_tail alpha=1e300, beta=1e-300", with_eq3(et(1e300, 1e-300, 0)), 50);
+    correct_or_rejected("exponential_tail alpha=1e-300, beta=1e300", with_eq3(et(1e-300, 1e300, 0)), 50);
+    correct_or_rejected("exponential_tail alpha=1e300, beta=1e-10", with_eq3(et(1e300, 1e-10, 0)), 50);
+    correct_or_rejected("exponential_tail f_min=1e300", with_eq3(et(247, 3.77, 1e300)), 50);
+    correct_or_rejected("exponential_tail alpha=dbl_min", with_eq3(et(dbl_min, 3.77, 2)), 50);
+}
+
+TEST(Edges, TwoRegimeParametersAtTheEdgesOfDoubleRange) {
+    auto scene = [](double A1, double mu, double sigma, double A2, double B2, double theta, double u_break) {
+        return [=](auto z) {
+            using R = decltype(z);
+            return crushprob::make_scene(crushprob::two_regime_force<R>(R(A1), R(mu), R(sigma), R(A2), R(B2), R(theta), R(u_break)),
+                                         crushprob::characteristic_stress_strength<R>(R(40e6)),
+                                         crushprob::uniform_radius<R>(R(1e-3), R(2e-3)));
+        };
+    };
+    correct_or_rejected("two_regime sigma=1e-300", scene(0.74, 0.4, 1e-300, 20.3, -4.67, -41.6, 0.9), 60);
+    correct_or_rejected("two_regime sigma=1e300", scene(0.74, 0.4, 1e300, 20.3, -4.67, -41.6, 0.9), 60);
+    correct_or_rejected("two_regime A1=1e300", scene(1e300, 0.4, 0.34, 20.3, -4.67, -41.6, 0.9), 60);
+    correct_or_rejected("two_regime B2=-1e-300", scene(0.74, 0.4, 0.34, 20.3, -1e-300, -41.6, 0.9), 60);
+    correct_or_rejected("two_regime B2=-1e300", scene(0.74, 0.4, 0.34, 20.3, -1e300, -41.6, 0.9), 60);
+    correct_or_rejected("two_regime theta_deg=89.9999999", scene(0.74, 0.4, 0.34, 20.3, -4.67, 89.9999999, 0.9), 60);
+    correct_or_rejected("two_regime u_break=1e300 (Gaussian only)", scene(0.74, 0.4, 0.34, 20.3, -4.67, -41.6, 1e300), 60);
+    correct_or_rejected("two_regime u_break=-1e300 (exponential only)", scene(0.74, 0.4, 0.34, 20.3, -4.67, -41.6, -1e300), 60);
+    correct_or_rejected("two_regime A1=0", scene(0, 0.4, 0.34, 20.3, -4.67, -41.6, 0.9), 60);
+    correct_or_rejected("two_regime A2=0", scene(0.74, 0.4, 0.34, 0, -4.67, -41.6, 0.9), 60);
+    correct_or_rejected("two_regime mu=1e300", scene(0.74, 1e300, 0.34, 20.3, -4.67, -41.6, 0.9), 60);
+}
+
+TEST(Edges, StrengthParametersAtTheEdgesOfDoubleRange) {
+    auto with_eq1 = [](auto strength) { return plain([](auto z) { return eq1<decltype(z)>(); }, strength); };
+    auto pl = [](double k, double exponent, double lo, double hi) {
+        return [=](auto z) { using R = decltype(z); return crushprob::power_law_strength<R>(R(k), R(exponent), R(lo), R(hi)); };
+    };
+    auto wb = [](double shape, double scale) {
+        return [=](auto z) { using R = decltype(z); return crushprob::weibull_strength<R>(R(shape), R(scale)); };
+    };
+    auto un = [](double lo, double hi) {
+        return [=](auto z) { using R = decltype(z); return crushprob::uniform_strength<R>(R(lo), R(hi)); };
+    };
+    auto ln = [](double mu, double s) {
+        return [=](auto z) { using R = decltype(z); return crushprob::lognormal_strength<R>(R(mu), R(s)); };
+    };
+    correct_or_rejected("power_law k=1e-300 on [0, 1]", with_eq1(pl(1e-300, 0, 0, 1)), 50);
+    correct_or_rejected("power_law exponent=300 on [1, 2]", with_eq1(pl(1e-88, 300, 1, 2)), 50);
+    correct_or_rejected("power_law exponent=-3 on [1e-300, 1e300]", with_eq1(pl(1, -3, 1e-300, 1e300)), 50);
+    correct_or_rejected("power_law exponent=-0.5 on [0, 1e300]", with_eq1(pl(1e-150, -0.5, 0, 1e300)), 50);
+    correct_or_rejected("weibull shape=1e-300", with_eq1(wb(1e-300, 300)), 50);
+    correct_or_rejected("weibull shape=1e300", with_eq1(wb(1e300, 300)), 50);
+    correct_or_rejected("weibull scale=1e-300", with_eq1(wb(3, 1e-300)), 50);
+    correct_or_rejected("weibull scale=1e300", with_eq1(wb(3, 1e300)), 50);
+    correct_or_rejected("uniform [0, 1e-300]", with_eq1(un(0, 1e-300)), 50);
+    correct_or_rejected("uniform [0, dbl_max]", with_eq1(un(0, dbl_max)), 50);
+    correct_or_rejected("uniform [1e300, 1.5e300]", with_eq1(un(1e300, 1.5e300)), 50);
+    correct_or_rejected("lognormal log_sd=1e-300", with_eq1(ln(5.8, 1e-300)), 50);
+    correct_or_rejected("lognormal log_sd=1e300", with_eq1(ln(5.8, 1e300)), 50);
+    correct_or_rejected("lognormal log_mean=700", with_eq1(ln(700, 0.3)), 50);
+    correct_or_rejected("lognormal log_mean=-700", with_eq1(ln(-700, 0.3)), 50);
+}
+
+TEST(Edges, SizeParametersAtTheEdgesOfDoubleRange) {
+    auto scene = [](double sigma, double r_min, double r_max) {
+        return [=](auto z) {
+            using R = decltype(z);
+            return crushprob::make_scene(eq11<R>(), crushprob::characteristic_stress_strength<R>(R(sigma)),
+                                         crushprob::uniform_radius<R>(R(r_min), R(r_max)));
+        };
+    };
+    correct_or_rejected("char_stress sigma=1e300", scene(1e300, 1e-3, 2e-3), 60);
+    correct_or_rejected("char_stress sigma=1e-300", scene(1e-300, 1e-3, 2e-3), 60);
+    correct_or_rejected("uniform_radius [1e-300, 2e-300]", scene(40e6, 1e-300, 2e-300), 60);
+    correct_or_rejected("uniform_radius [1e150, 2e150] (strength overflows)", scene(40e6, 1e150, 2e150), 60);
+}
+
+TEST(Edges, SubnormalTinyAndHugeMeanForces) {
+    const auto eq7 = plain([](auto z) { return eq1<decltype(z)>(); }, [](auto z) { return eq3<decltype(z)>(); });
+    const auto eq8 = plain([](auto z) { return eq2<decltype(z)>(); }, [](auto z) { return eq3<decltype(z)>(); });
+    const auto eq15 = [](auto z) {
+        using R = decltype(z);
+        return crushprob::make_scene(eq11<R>(), crushprob::characteristic_stress_strength<R>(R(40e6)),
+                                     crushprob::uniform_radius<R>(R(1e-3), R(2e-3)));
+    };
+    // Strength down to 0 N: at tiny F̄ only the weakest grains can crush, P ≈ (F̄/λ)^m.
+    const auto weibull_eq8 = plain([](auto z) { return eq2<decltype(z)>(); },
+                                   [](auto z) { using R = decltype(z); return crushprob::weibull_strength<R>(R(0.5), R(300)); });
+    const auto weibull_eq7 = plain([](auto z) { return eq1<decltype(z)>(); },
+                                   [](auto z) { using R = decltype(z); return crushprob::weibull_strength<R>(R(3), R(300)); });
+    for (double f : {dbl_denorm, 1e-310, dbl_min, 1e-300, 1e-30, 1e30, dbl_max}) {
+        const std::string at = " at F = " + crushprob::detail::format_value(f);
+        correct_or_rejected("Eq. 7" + at, eq7, f);
+        correct_or_rejected("Eq. 8" + at, eq8, f);
+        correct_or_rejected("Eq. 15" + at, eq15, f);
+        correct_or_rejected("exp tail x weibull(0.5, 300)" + at, weibull_eq8, f);
+        correct_or_rejected("Eq. 1 x weibull(3, 300)" + at, weibull_eq7, f);
+    }
+}
+
+TEST(Edges, CoincidingBoundsAreRejectedNamingTheUpperBound) {
+    using crushprob_test::throws_naming;
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([] { crushprob::power_law_strength<double>(1, -0.5, 160, 160); },
+                                                            {"power_law_strength", "'max'", "160"}));
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([] { crushprob::uniform_strength<double>(160, 160); },
+                                                            {"uniform_strength", "'max'"}));
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>([] { crushprob::uniform_radius<double>(1e-3, 1e-3); },
+                                                            {"uniform_radius", "'r_max'"}));
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>(
+        [] { crushprob::truncated_lognormal_radius<double>(-6.5, 0.3, 1e-3, 1e-3); }, {"truncated_lognormal", "'r_max'"}));
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>(
+        [] { crushprob::sieve_table_size<double>({1e-3, 1e-3}, {0, 100}, crushprob::size_basis::number); },
+        {"sieve_table_size", "'diameters_m[1]'"}));
+    EXPECT_TRUE(throws_naming<crushprob::invalid_parameter>(
+        [] {
+            crushprob::make_callable_strength<double>([](double) { return 1.0; }, [](double p) { return p - 1; }, 1.0, 1.0);
+        },
+        {"callable_strength", "'upper'"}));
+}
+
+TEST(Edges, BoundsOneUlpApartComputeTheLimit) {
+    // The strength range is a single grain class: P → mass · S(Φ/F̄).
+    const double lo = 160, hi = std::nextafter(160.0, 1e9);
+    for (double f : {10.0, 80.0, 1000.0}) {
+        correct_or_rejected("Eq. 8 with power_law on [160, 160+ulp]" + std::to_string(f),
+                            plain([](auto z) { return eq2<decltype(z)>(); },
+                                  [=](auto z) { using R = decltype(z); return crushprob::power_law_strength<R>(R(0.0395), R(-0.5), R(lo), R(hi)); }),
+                            f);
+        correct_or_rejected("Eq. 1 with uniform on [160, 160+ulp]" + std::to_string(f),
+                            plain([](auto z) { return eq1<decltype(z)>(); },
+                                  [=](auto z) { using R = decltype(z); return crushprob::uniform_strength<R>(R(lo), R(hi)); }),
+                            f);
+        correct_or_rejected("Eq. 15 with radii [1e-3, 1e-3+ulp]" + std::to_string(f),
+                            [=](auto z) {
+                                using R = decltype(z);
+                                return crushprob::make_scene(eq11<R>(), crushprob::characteristic_stress_strength<R>(R(40e6)),
+                                                             crushprob::uniform_radius<R>(R(1e-3), R(std::nextafter(1e-3, 1.0))));
+                            },
+                            f);
+    }
+}
+
+// --- Closed forms against the generic path ---------------------------------
+
+namespace {
+
+/// Evaluates both scenes at each requested tolerance and expects agreement to
+/// that tolerance. Returns the largest |ΔP|/P relative to the tolerance.
+template <class Closed, class Generic>
+double agree(const std::string& label, const Closed& closed, const Generic& generic, double mean_force) {
+    double worst = 0;
+    for (double tol : {1e-6, 1e-9, 1e-12}) {
+        crushprob::evaluation_options<double> o;
+        o.relative_tolerance = tol;
+        const auto a = crushprob::crush_probability(closed, mean_force, o);
+        const auto b = crushprob::crush_probability(generic, mean_force, o);
+        const double difference = std::abs(a.value - b.value) / a.value;
+        EXPECT_LE(difference, tol) << label << " at F = " << mean_force << ", tolerance " << tol << ": closed " << a.value
+                                   << ", generic " << b.value;
+        worst = std::max(worst, difference / tol);
+    }
+    return worst;
+}
+
+/// Mean forces where P lies in [1e-200, 1): the callable survival is an exp–sinh
+/// quadrature of the pdf, which underflows where the closed form does not.
+std::vector<double> moderate_forces(rng& g, double weakest) {
+    return {weakest / g.log_uniform(1, 30), weakest / g.log_uniform(1, 30)};
+}
+
+}  // namespace
+
+TEST(ClosedForms, Eq8AgreesWithTheExponentialTailAsACallable) {
+    rng g(77);
+    double worst = 0;
+    int cases = 0;
+    for (int n = 0; n < 25; ++n) {
+        const auto force = draw_exponential_tail(g);
+        power_law_params strength = draw_power_law(g);
+        strength.exponent = g.uniform(-0.99, 2);  // the closed form needs exponent > −1
+        const auto tail = make<double>(force);
+        const auto law = make<double>(strength);
+        const auto closed = crushprob::make_scene(tail, law);
+        const auto generic = crushprob::make_scene(
+            crushprob::make_callable_force<double>([=](double f) { return force.alpha * std::exp(-force.beta * f); },
+                                                   force.f_min),
+            law);
+        for (double f : moderate_forces(g, strength.min)) {
+            worst = std::max(worst, agree(describe(force) + " " + describe(strength), closed, generic, f));
+            ++cases;
+        }
+    }
+    std::printf("[closed] Eq. 8 vs callable exponential tail: %d cases, worst |dP|/P = %.3g x tolerance\n", cases, worst);
+}
+
+TEST(ClosedForms, PowerExponentialSurvivalAgreesWithItsPdfAsACallable) {
+    rng g(78);
+    double worst = 0;
+    int cases = 0;
+    for (int n = 0; n < 25; ++n) {
+        const auto force = draw_power_exponential(g);
+        const auto strength = draw_power_law(g);
+        const auto model = make<double>(force);
+        const auto closed = crushprob::make_scene(model, make<double>(strength));
+        const auto generic = crushprob::make_scene(
+            crushprob::make_callable_force<double>([model](double f) { return model.pdf(f); }), make<double>(strength));
+        for (double f : moderate_forces(g, strength.min)) {
+            worst = std::max(worst, agree(describe(force) + " " + describe(strength), closed, generic, f));
+            ++cases;
+        }
+    }
+    std::printf("[closed] power-exponential survival vs callable pdf: %d cases, worst |dP|/P = %.3g x tolerance\n", cases,
+                worst);
+}
+
+TEST(ClosedForms, StrengthModelsAgreeWithThemselvesAsCallables) {
+    rng g(79);
+    double worst = 0;
+    int cases = 0;
+    for (int n = 0; n < 25; ++n) {
+        const auto force = make<double>(draw_power_exponential(g));
+        const auto law_params = draw_power_law(g);
+        const auto law = make<double>(law_params);
+        const auto law_callable = crushprob::make_callable_strength<double>(
+            [law](double p) { return law.pdf(p); }, [law](double p) { return law.cdf(p); },
+            [law](double p) { return law.survival(p); }, law.lower(), law.upper());
+        for (double f : moderate_forces(g, law_params.min)) {
+            worst = std::max(worst, agree(describe(law_params), crushprob::make_scene(force, law),
+                                          crushprob::make_scene(force, law_callable), f));
+            ++cases;
+        }
+        const auto weibull_params = draw_weibull(g);
+        const auto weibull = make<double>(weibull_params);
+        const auto weibull_callable = crushprob::make_callable_strength<double>(
+            [weibull](double p) { return weibull.pdf(p); }, [weibull](double p) { return weibull.cdf(p); },
+            [weibull](double p) { return weibull.survival(p); }, 0.0, std::numeric_limits<double>::infinity());
+        for (double f : moderate_forces(g, weibull_params.scale)) {
+            worst = std::max(worst, agree(describe(weibull_params), crushprob::make_scene(force, weibull),
+                                          crushprob::make_scene(force, weibull_callable), f));
+            ++cases;
+        }
+    }
+    std::printf("[closed] power-law and Weibull strengths vs callables: %d cases, worst |dP|/P = %.3g x tolerance\n", cases,
+                worst);
+}
