@@ -21,7 +21,15 @@ echo "== fuzz: configure, build"
 cmake --preset fuzz
 cmake --build --preset fuzz
 
-for target in scene_file scene_probability; do
+# Each target with its seed corpus and dictionary; the readers' target exists
+# once include/crushprob/io/csv.hpp does.
+targets="scene_file scene_probability"
+if [ -f include/crushprob/io/csv.hpp ]; then targets="$targets readers"; fi
+for target in $targets; do
+  case $target in
+    readers) corpus=tests/fuzz/corpus/readers; dict=() ;;
+    *) corpus=tests/fuzz/corpus/scene_file; dict=(-dict=tests/fuzz/scene.dict) ;;
+  esac
   echo "== fuzz: $target for ${fuzz_seconds} s"
   # New inputs go to a scratch directory; the committed corpus is only read.
   scratch=build/fuzz/corpus-$target
@@ -30,9 +38,9 @@ for target in scene_file scene_probability; do
   status=0
   ./build/fuzz/tests/fuzz/fuzz_$target \
     -max_total_time="$fuzz_seconds" -timeout=60 -rss_limit_mb=4096 \
-    -dict=tests/fuzz/scene.dict -print_final_stats=1 \
+    "${dict[@]}" -print_final_stats=1 \
     -artifact_prefix="build/fuzz/crash-$target-" \
-    "$scratch" tests/fuzz/corpus/scene_file >"$log" 2>&1 || status=$?
+    "$scratch" "$corpus" >"$log" 2>&1 || status=$?
   # The run's size and outcome; the whole log stays in build/fuzz/.
   grep -E "^(#[0-9]+ +(INITED|DONE)|stat::number_of_executed_units|Done )" "$log" || true
   if [ "$status" -ne 0 ]; then

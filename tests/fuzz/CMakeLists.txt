@@ -5,8 +5,16 @@
 #  - with CRUSHPROB_FUZZ=ON and clang, as a libFuzzer binary (fuzz preset,
 #    scripts/reliability.sh runs each for a bounded time).
 option(CRUSHPROB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(CRUSHPROB_FUZZ)
+  # What the fuzz build preset builds: every libFuzzer binary and nothing else.
+  add_custom_target(crushprob_fuzz)
+endif()
 
 set(CRUSHPROB_FUZZ_TARGETS scene_file scene_probability)
+# The contact-data readers, where the tree has them (they landed from the io branch).
+if(EXISTS ${PROJECT_SOURCE_DIR}/include/crushprob/io/csv.hpp)
+  list(APPEND CRUSHPROB_FUZZ_TARGETS readers)
+endif()
 foreach(target IN LISTS CRUSHPROB_FUZZ_TARGETS)
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
@@ -33,5 +41,6 @@ foreach(target IN LISTS CRUSHPROB_FUZZ_TARGETS)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                            -fno-omit-frame-pointer -g)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    add_dependencies(crushprob_fuzz fuzz_${target})
   endif()
 endforeach()

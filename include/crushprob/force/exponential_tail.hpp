@@ -46,14 +46,17 @@ public:
         using std::log;
         return log(alpha_) - beta_ * f;
     }
-    /// ∫_x^∞ g = (α/β) e^{-βx}.
+    /// ∫_x^∞ g = (α/β) e^{-βx}, through its logarithm: α/β alone may over- or
+    /// underflow where the survival does not.
     Real survival(const Real& x) const {
         using std::exp;
-        return alpha_ / beta_ * exp(-beta_ * x);
+        return exp(log_survival(x));
     }
+    /// ln α − ln β − βx: the quotient α/β is never formed (α = 1e300, β = 1e-10
+    /// would overflow it).
     Real log_survival(const Real& x) const {
         using std::log;
-        return log(alpha_ / beta_) - beta_ * x;
+        return log(alpha_) - log(beta_) - beta_ * x;
     }
     /// g/S: constant β, the reason an exponential tail is memoryless.
     Real hazard(const Real&) const { return beta_; }

@@ -44,7 +44,8 @@ public:
 
     Real log_pdf(const Real& f) const {
         using std::log;
-        if (f < 0) return -std::numeric_limits<Real>::infinity();
+        // f = ∞ (a strength over a subnormal F̄) would give ∞ − ∞ below.
+        if (f < 0 || f == std::numeric_limits<Real>::infinity()) return -std::numeric_limits<Real>::infinity();
         if (b_ == 0) return -c_ * f - d_;  // avoids 0·log(0) when a = f = 0
         return b_ * log(f + a_) - c_ * f - d_;
     }
@@ -58,6 +59,8 @@ public:
     Real log_survival(const Real& x) const {
         const Real xc = x > 0 ? x : Real(0);
         const Real z = c_ * (xc + a_);
+        // z beyond Real (x = Φ/F̄ for a subnormal F̄): the survival is e^{−z}-small, ln S = −∞.
+        if (!(boost::math::isfinite)(z)) return -std::numeric_limits<Real>::infinity();
         if (z > 0) return log_pdf(xc) - log_c_ + log_upper_incomplete_gamma_ratio(Real(b_ + 1), z);
         return log_prefactor_ + boost::math::lgamma(Real(b_ + 1));  // a = x = 0: Γ(b+1, 0) = Γ(b+1)
     }

@@ -52,9 +52,13 @@ public:
         if (A1 == 0 && A2 == 0) detail::throw_invalid(model, "A2", "must be positive when A1 = 0 (zero mass)", "0");
         using std::cos;
         using std::sin;
-        const Real theta = theta_deg * boost::math::constants::pi<Real>() / 180;
-        cos_theta_ = cos(theta);
-        sin_theta_ = sin(theta);
+        // cos θ = sin(90° − |θ|): near ±90° the difference 90 − |θ| is exact in
+        // degrees, while cos of a rounded radian argument near π/2 loses
+        // relative accuracy as 1/cos θ (6e-8 at θ = 89.9999999°).
+        using std::abs;
+        const Real degree = boost::math::constants::pi<Real>() / 180;
+        cos_theta_ = sin((90 - abs(theta_deg)) * degree);
+        sin_theta_ = sin(theta_deg * degree);
     }
 
     Real A1() const { return A1_; }
@@ -81,7 +85,7 @@ public:
         Real value;
         if (u <= u_break_) {
             const Real z = (u - mu_) / sigma_;
-            value = log(A1_ / (sigma_ * boost::math::constants::root_two_pi<Real>())) - z * z / 2;
+            value = log(A1_) - log(sigma_) - log(boost::math::constants::root_two_pi<Real>()) - z * z / 2;
         } else {
             value = log(A2_) + B2_ * u;
         }
@@ -156,16 +160,18 @@ private:
     Real log_survival_unnormalised(const Real& x, const Real& radius_index) const {
         using std::log;
         const Real u = x * cos_theta_ + radius_index * sin_theta_;
-        if (u >= u_break_) return log(A2_ / (-B2_ * cos_theta_)) + B2_ * u;
+        // Logarithms of the factors, not of the quotient: A2/(−B2 cos θ) overflows
+        // for a slowly decaying tail (B2 = −1e-308) where the survival need not.
+        const Real log_tail_factor = log(A2_) - log(-B2_) - log(cos_theta_);
+        if (u >= u_break_) return log_tail_factor + B2_ * u;
         // ∫_u^{u_b} A1/(σ√2π) e^{-(v−μ)²/2σ²} dv / cos θ = A1/(2 cos θ) [erfc(z) − erfc(z_b)].
         const Real root2 = boost::math::constants::root_two<Real>();
         const Real log_gaussian =
-            A1_ > 0 ? log(A1_ / (2 * cos_theta_)) +
+            A1_ > 0 ? log(A1_) - log(2 * cos_theta_) +
                           log_erfc_difference(Real((u - mu_) / (sigma_ * root2)),
                                               Real((u_break_ - mu_) / (sigma_ * root2)))
                     : -std::numeric_limits<Real>::infinity();
-        const Real log_exponential = A2_ > 0 ? log(A2_ / (-B2_ * cos_theta_)) + B2_ * u_break_
-                                             : -std::numeric_limits<Real>::infinity();
+        const Real log_exponential = A2_ > 0 ? log_tail_factor + B2_ * u_break_ : -std::numeric_limits<Real>::infinity();
         return log_sum_exp(log_gaussian, log_exponential);
     }
 

@@ -9,6 +9,7 @@
 #include <crushprob/strength/detail/checks.hpp>
 
 #include <boost/math/special_functions/fpclassify.hpp>
+#include <boost/math/tools/precision.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 
 #include <cmath>
@@ -119,10 +120,16 @@ public:
         const Real f_lo = -p;
         const Real f_hi = residual(hi);
         std::uintmax_t iterations = max_iterations;
-        const auto bracket = boost::math::tools::toms748_solve(
-            residual, lo, hi, f_lo, f_hi,
-            boost::math::tools::eps_tolerance<Real>(std::numeric_limits<Real>::digits - 3),
-            iterations);
+        // (Non-const: Boost 1.74's eps_tolerance::operator() is not const.)
+        boost::math::tools::eps_tolerance<Real> relative(std::numeric_limits<Real>::digits - 3);
+        // A root that underflows (lower = 0 and a tiny p: Weibull(0.5) gives Φ ≈ λp²)
+        // can never meet a relative tolerance; a bracket narrower than the smallest
+        // normal Real has found it as well as Real can say.
+        const auto converged = [&relative](const Real& a, const Real& b) {
+            using std::abs;
+            return relative(a, b) || abs(b - a) <= boost::math::tools::min_value<Real>();
+        };
+        const auto bracket = boost::math::tools::toms748_solve(residual, lo, hi, f_lo, f_hi, converged, iterations);
         if (iterations >= max_iterations)
             throw computation_error(std::string("crushprob: ") + model +
                                     ": quantile(p) did not converge, p = " +
