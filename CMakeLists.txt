@@ -54,3 +54,17 @@ endif()
 if(CRUSHPROB_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# Doxygen API reference: `cmake --build --preset release --target docs`.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(DOXYGEN_PROJECT_NAME crushprob)
+  set(DOXYGEN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/docs)
+  set(DOXYGEN_EXTRACT_ALL NO)
+  set(DOXYGEN_WARN_IF_UNDOCUMENTED YES)
+  set(DOXYGEN_EXCLUDE_PATTERNS */detail/*)
+  set(DOXYGEN_EXCLUDE_SYMBOLS detail)
+  set(DOXYGEN_USE_MDFILE_AS_MAINPAGE ${PROJECT_SOURCE_DIR}/README.md)
+  doxygen_add_docs(docs ${PROJECT_SOURCE_DIR}/include/crushprob ${PROJECT_SOURCE_DIR}/README.md
+                   COMMENT "Doxygen API reference into ${PROJECT_BINARY_DIR}/docs")
+endif()

@@ -16,6 +16,7 @@
 #include <crushprob/fit/histogram.hpp>
 
 #include <algorithm>
+#include <optional>
 
 namespace {
 
@@ -79,15 +80,29 @@ int main(int argc, char** argv) {
         crushprob::histogram_options pooled_binning = binning;
         pooled_binning.normalising_force = 1;  // the samples are already normalised per level
         const auto pooled_histogram = crushprob::make_force_histogram(pooled, pooled_binning);
-        const auto eq1_fit = crushprob::fit_power_exponential(pooled_histogram);
-        const auto tail_fit = crushprob::fit_exponential_tail(pooled_histogram, 2.0);
+        // A fit can fail on a small sample (Eq. 1's family may have no best fit inside
+        // it); the program then says so and draws the other curves.
+        std::optional<crushprob::force_fit_result<crushprob::power_exponential_force<double>>> eq1_fit;
+        std::optional<crushprob::force_fit_result<crushprob::exponential_tail_force<double>>> tail_fit;
+        try {
+            eq1_fit = crushprob::fit_power_exponential(pooled_histogram);
+        } catch (const crushprob::computation_error& e) {
+            std::printf("kernel fit eq1: failed: %s\n", e.what());
+        }
+        try {
+            tail_fit = crushprob::fit_exponential_tail(pooled_histogram, 2.0);
+        } catch (const std::exception& e) {
+            std::printf("kernel fit eq2: failed: %s\n", e.what());
+        }
         const auto empirical = crushprob::tabulated_force<double>::from_samples(pooled, 40, 0.05);
         {
             csv_writer fits(out + "fit_parameters.csv", "model,parameter,value,standard_error,chi2_per_dof,p_value");
-            for (const auto& p : eq1_fit.parameters)
-                fits.row("eq1", p.name, p.value, p.standard_error, eq1_fit.goodness.reduced_chi_squared, eq1_fit.goodness.p_value);
-            for (const auto& p : tail_fit.parameters)
-                fits.row("eq2", p.name, p.value, p.standard_error, tail_fit.goodness.reduced_chi_squared, tail_fit.goodness.p_value);
+            if (eq1_fit)
+                for (const auto& p : eq1_fit->parameters)
+                    fits.row("eq1", p.name, p.value, p.standard_error, eq1_fit->goodness.reduced_chi_squared, eq1_fit->goodness.p_value);
+            if (tail_fit)
+                for (const auto& p : tail_fit->parameters)
+                    fits.row("eq2", p.name, p.value, p.standard_error, tail_fit->goodness.reduced_chi_squared, tail_fit->goodness.p_value);
         }
         const auto paper_eq1 = crushprob::power_exponential_force<double>(2.6, 53, 15, 54);
         const auto paper_eq2 = crushprob::exponential_tail_force<double>(247, 3.77, 2);
@@ -96,7 +111,8 @@ int main(int argc, char** argv) {
             const auto paper_eq1_normalised = paper_eq1.normalised();
             for (double f = 0.01; f <= 6.0; f += 0.01)
                 curves.row(f, paper_eq1.pdf(f), paper_eq1_normalised.pdf(f), f >= 2 ? paper_eq2.pdf(f) : 0.0,
-                           eq1_fit.model.pdf(f), f >= 2 ? tail_fit.model.pdf(f) : 0.0, empirical.pdf(f));
+                           eq1_fit ? eq1_fit->model.pdf(f) : NAN, f >= 2 && tail_fit ? tail_fit->model.pdf(f) : 0.0,
+                           empirical.pdf(f));
         }
 
         // Fig. 3: the strengths drawn for the crushing run against Eq. 3.
@@ -132,8 +148,8 @@ int main(int argc, char** argv) {
         const auto eq7 = crushprob::make_scene(paper_eq1, eq3());
         const auto eq7_normalised = crushprob::make_scene(paper_eq1.normalised(), eq3());
         const auto eq8 = crushprob::make_scene(paper_eq2, eq3());
-        const auto kernel_eq1 = crushprob::make_scene(eq1_fit.model, eq3());
-        const auto kernel_eq2 = crushprob::make_scene(tail_fit.model, eq3());
+        const auto kernel_eq1 = crushprob::make_scene(eq1_fit ? eq1_fit->model : paper_eq1, eq3());
+        const auto kernel_eq2 = crushprob::make_scene(tail_fit ? tail_fit->model : paper_eq2, eq3());
         const auto kernel_empirical = crushprob::make_scene(empirical, eq3());
         crushprob::evaluation_options<double> tolerance;
         tolerance.relative_tolerance = 1e-8;
@@ -146,9 +162,10 @@ int main(int argc, char** argv) {
                 const double p = crush_probability(kernel_empirical, f, tolerance).value;
                 const auto p8 = crush_probability(eq8, f);
                 const auto k8 = crush_probability(kernel_eq2, f);
+                const double k1 = eq1_fit ? crush_probability(kernel_eq1, f, tolerance).value : NAN;
                 const double half = figures::binomial_half_width(p, n_active);
                 fig6.row(f, crush_probability(eq7, f, tolerance).value, crush_probability(eq7_normalised, f, tolerance).value,
-                         p8.value, int(p8.valid), crush_probability(kernel_eq1, f, tolerance).value, k8.value, int(k8.valid),
+                         p8.value, int(p8.valid), k1, tail_fit ? k8.value : NAN, int(tail_fit && k8.valid),
                          p, std::max(p - half, 0.0), p + half);
             }
         }
@@ -178,10 +195,13 @@ int main(int argc, char** argv) {
             }
         }
         std::printf("active grains: %zu\n", active);
-        std::printf("kernel fit eq1: a %.4g b %.4g c %.4g d %.4g (chi2/dof %.3g)\n", eq1_fit.model.a(), eq1_fit.model.b(),
-                    eq1_fit.model.c(), eq1_fit.model.d(), eq1_fit.goodness.reduced_chi_squared);
-        std::printf("kernel fit eq2: alpha %.4g beta %.4g (chi2/dof %.3g)\n", tail_fit.model.alpha(), tail_fit.model.beta(),
-                    tail_fit.goodness.reduced_chi_squared);
+        if (eq1_fit)
+            std::printf("kernel fit eq1: a %.4g b %.4g c %.4g d %.4g (chi2/dof %.3g, mass %.4g, mean %.4g)\n", eq1_fit->model.a(),
+                        eq1_fit->model.b(), eq1_fit->model.c(), eq1_fit->model.d(), eq1_fit->goodness.reduced_chi_squared,
+                        eq1_fit->model.mass(), eq1_fit->model.mean());
+        if (tail_fit)
+            std::printf("kernel fit eq2: alpha %.4g beta %.4g (chi2/dof %.3g, mass above 2 %.4g)\n", tail_fit->model.alpha(),
+                        tail_fit->model.beta(), tail_fit->goodness.reduced_chi_squared, tail_fit->model.mass());
         std::printf("kernel empirical pdf: mass above f=2 %.4g\n", empirical.survival(2.0));
         std::printf("first crush: F_mean %.4g N at strain %.4g\n", first_crush_force, first_crush_strain);
         std::printf("onset predicted (N P = 1, N = %zu): paper eq7 %.4g N, paper eq8 %.4g N, kernel empirical %.4g N\n", active,

@@ -16,6 +16,7 @@
 #include <crushprob/fit/histogram.hpp>
 
 #include <algorithm>
+#include <optional>
 
 namespace {
 
@@ -78,7 +79,19 @@ int main(int argc, char** argv) {
         binning.radius_max = r_max;
         binning.normalising_force = 1;  // already normalised per level
         const auto histogram = crushprob::make_force_radius_histogram(pooled_f, pooled_r, binning);
-        const auto g_fit = crushprob::fit_two_regime(histogram);
+        // On a sample too small for Eq. 11's six parameters the fit fails: say so, and
+        // predict with the paper's G instead so the other curves are still drawn.
+        const auto paper_g_for_fit = crushprob::two_regime_force<double>(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9);
+        std::optional<crushprob::force_fit_result<crushprob::two_regime_force<double>>> fitted;
+        try {
+            fitted = crushprob::fit_two_regime(histogram);
+        } catch (const crushprob::computation_error& e) {
+            std::printf("kernel fit eq11: failed: %s (the kernel curves use the paper's G)\n", e.what());
+        }
+        struct { crushprob::two_regime_force<double> model; std::vector<crushprob::fitted_parameter> parameters;
+                 crushprob::goodness_of_fit goodness; } g_fit{fitted ? fitted->model : paper_g_for_fit,
+                                                               fitted ? fitted->parameters : std::vector<crushprob::fitted_parameter>{},
+                                                               fitted ? fitted->goodness : crushprob::goodness_of_fit{}};
         const auto paper_g = crushprob::two_regime_force<double>(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9);
         {
             csv_writer fig8(out + "fig8_pdf_by_radius.csv", "radius_index,f,joint_density,standard_error,count,kernel_fit,paper_eq11");

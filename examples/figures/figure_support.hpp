@@ -204,7 +204,7 @@ inline void plot(const std::string& script_path, const std::string& script) {
 
 inline std::string png_header(const std::string& png, const std::string& title, int width = 1200, int height = 500) {
     return "set terminal pngcairo size " + std::to_string(width) + "," + std::to_string(height) +
-           " font 'sans,10'\nset output '" + png + "'\nset title \"" + title + "\"\nset key top right\nset grid\n" +
+           " font 'sans,10' noenhanced\nset output '" + png + "'\nset title \"" + title + "\"\nset key top right\nset grid\n" +
            "set datafile separator ','\n";
 }
 

@@ -792,6 +792,10 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
     result.within_domain = strength.lower() / mean_force >= force.domain_lower();
     const Real t_lo = force.beta() * strength.lower() / mean_force;
     const Real t_hi = force.beta() * strength.upper() / mean_force;
+    // ln(kα/β (F̄/β)^s) as a sum of logarithms: the quotients themselves may leave
+    // the range of Real (α = 1e300, β = 1e-300) where their logarithms do not.
+    const Real log_prefactor = log(strength.k()) + log(force.alpha()) - log(force.beta()) +
+                               order * (log(mean_force) - log(force.beta()));
     Real log_value;
     if (order == Real(0.5)) {
         // Γ(1/2, t) = √π erfc(√t). Where erfc(√t_lo) is a normal number and the
@@ -803,9 +807,11 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
         if (e_lo >= detail::safe_log_threshold<Real>() && e_hi <= e_lo / 2) {
             const Real value = strength.k() * force.alpha() * boost::math::constants::root_pi<Real>() *
                                sqrt(Real(mean_force / force.beta())) / force.beta() * (e_lo - e_hi);
-            log_value = log(value);
+            log_value = (boost::math::isfinite)(value) && value >= detail::safe_log_threshold<Real>()
+                            ? Real(log(value))
+                            : Real(log_prefactor + log(boost::math::constants::root_pi<Real>()) + log(e_lo - e_hi));
         } else {
-            log_value = log(strength.k() * force.alpha() / force.beta()) + order * log(mean_force / force.beta()) +
+            log_value = log_prefactor +
                         log(boost::math::constants::root_pi<Real>()) +
                         log_erfc_difference(Real(sqrt(t_lo)), Real(sqrt(t_hi)));
         }
@@ -820,8 +826,7 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
             log_gamma_difference =
                 log_diff_exp(log_upper_incomplete_gamma(order, t_lo), log_upper_incomplete_gamma(order, t_hi));
         }
-        log_value = log(strength.k() * force.alpha() / force.beta()) + order * log(mean_force / force.beta()) +
-                    log_gamma_difference;
+        log_value = log_prefactor + log_gamma_difference;
     }
     // Rounding of a few special functions whose arguments carry ε-relative errors:
     // ln P is accurate to about ε|ln P| absolute, which is P's relative error.
