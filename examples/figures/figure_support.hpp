@@ -65,6 +65,13 @@ inline double box_width(int particles) { return 0.060 * std::cbrt(double(particl
 
 inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
+/// The prepared sample every run of a figure starts from: beside a shared no-crush
+/// run when there is one, so that both figures compress the very same sample.
+inline std::string sample_state(const options& o) {
+    const fs::path base = o.nocrush_dir.empty() ? fs::path(o.out_dir) : fs::path(o.nocrush_dir).parent_path();
+    return (base / "sample.state").string();
+}
+
 /// Runs crushprob-dem into `dir` unless `dir` already holds a finished run.
 inline void run_dem(const options& o, const std::string& dir, const std::string& crush, const std::string& snapshots) {
     if (fs::exists(fs::path(dir) / "series.csv") && fs::exists(fs::path(dir) / "done")) {
@@ -75,7 +82,7 @@ inline void run_dem(const options& o, const std::string& dir, const std::string&
     std::ostringstream cmd;
     cmd << quoted(o.dem_binary) << " --particles " << o.particles << " --seed " << o.seed << " --width "
         << box_width(o.particles) << " --crush " << quoted(crush) << " --strain-max " << o.strain_max
-        << " --threads " << o.threads << " --prepared " << quoted((fs::path(o.out_dir) / "sample.state").string())
+        << " --threads " << o.threads << " --prepared " << quoted(sample_state(o))
         << " --out " << quoted(dir);
     if (!snapshots.empty()) cmd << " --snapshots-at-stress " << snapshots;
     std::cerr << "figures: " << cmd.str() << "\n";
