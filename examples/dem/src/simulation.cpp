@@ -634,8 +634,9 @@ void simulation::remove_particles(const std::vector<std::size_t>& indices) {
         throw simulation_diverged("crushprob-dem: every particle crushed at step " + std::to_string(steps_));
     std::vector<std::uint8_t> keep(size(), 1);
     for (std::size_t i : indices) keep[i] = 0;
-    // Keep the shear springs of surviving contacts: rebuild from a list whose
-    // history was copied into a particle-independent form first.
+    // Keep the shear springs of surviving contacts: the old list and its
+    // springs are re-expressed in the new indices below, and the rebuild then
+    // carries the springs over by particle ids.
     std::vector<std::uint32_t> old_first = pair_first_, old_j = pair_j_;
     std::vector<std::int64_t> old_id = id_;
     keep_only(id_, keep);
