@@ -229,6 +229,9 @@ int run(const options& o) {
         const auto now = std::chrono::steady_clock::now();
         if (now - last_report > std::chrono::seconds(10)) {
             last_report = now;
+            // So that a long run's tables can be watched while it runs.
+            series.flush();
+            crushes.flush();
             const double elapsed = std::chrono::duration<double>(now - start).count();
             const double done = static_cast<double>(sim.steps_taken() - step0);
             std::cerr << "compress: step " << sim.steps_taken() - step0 << "/" << total_steps << ", strain "
