@@ -4,7 +4,8 @@
 // nested adaptive GSL quadrature of the raw pdfs a user would write without it.
 //
 //   crushprob_bench [--references=FILE] [--points=N] [--baseline-points=N]
-//                   [--repetitions=N] [--curve-points=N] [Google Benchmark flags]
+//                   [--slow-baseline-points=N] [--repetitions=N] [--curve-points=N]
+//                   [Google Benchmark flags]
 //
 // The 50-digit references are slow to compute; they are cached in FILE
 // (default crushprob_bench_references.txt in the working directory), keyed by
@@ -313,6 +314,27 @@ void add_case(const std::string& name, const std::string& reference_key, const S
     }
 }
 
+/// Curves: crush_probability_curve over `points` F̄ at 1e-12, to compare with the
+/// single points of the table (a curve must cost no more per point).
+struct curve_row {
+    std::string scene;
+    long points = 0;
+};
+std::vector<curve_row> curve_rows;
+
+template <class Scene>
+void add_curve(const std::string& name, const Scene& scene, double last_fbar, long points) {
+    curve_rows.push_back({name, points});
+    Eigen::ArrayXd fbars = Eigen::ArrayXd::LinSpaced(points, 10, last_fbar);
+    const std::string bench_name = name + "/curve";
+    benchmark::RegisterBenchmark(bench_name.c_str(), [scene, fbars](benchmark::State& state) {
+        crushprob::evaluation_options<double> options;
+        options.relative_tolerance = 1e-12;
+        for (auto _ : state) benchmark::DoNotOptimize(crushprob::crush_probability_curve(scene, fbars, options).value.sum());
+        state.counters["points"] = double(fbars.size());
+    })->Repetitions(3)->ReportAggregatesOnly(true)->Iterations(1);
+}
+
 /// Keeps the median CPU time per point of every benchmark (CPU time: the machine is shared).
 class table_reporter : public benchmark::ConsoleReporter {
 public:
@@ -332,8 +354,9 @@ public:
 };
 
 void print_table(const table_reporter& reporter) {
-    std::printf("\n| scene | tol | ns/point | error | evaluations | baseline ns/point | baseline error | speed-up |\n");
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+    std::printf("\n| scene | tol | ns/point | error | evaluations | baseline ns/point | baseline error | speed-up |"
+                " speed-up at ≤ baseline error |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (auto& r : rows) {
         char label[96];
         std::snprintf(label, sizeof label, "%s/tol:%.0e", r.scene.c_str(), r.tolerance);
@@ -343,9 +366,27 @@ void print_table(const table_reporter& reporter) {
         };
         r.ns = find("/crushprob");
         r.baseline_ns = find("/gsl_nested");
-        std::printf("| %s | %.0e | %.4g | %.1e | %.1f | %.4g | %.1e%s | %.0f× |\n", r.scene.c_str(), r.tolerance, r.ns,
+    }
+    for (const auto& r : rows) {
+        // The cheapest crushprob row of the scene whose error is no worse than this baseline's.
+        double best = std::nan("");
+        for (const auto& other : rows)
+            if (other.scene == r.scene && other.error <= r.baseline_error && !(other.ns >= best)) best = other.ns;
+        char equal[32] = "none";
+        if (best == best) std::snprintf(equal, sizeof equal, "%.0f×", r.baseline_ns / best);
+        std::printf("| %s | %.0e | %.4g | %.1e | %.1f | %.4g | %.1e%s | %.0f× | %s |\n", r.scene.c_str(), r.tolerance, r.ns,
                     r.error, r.evaluations, r.baseline_ns, r.baseline_error,
-                    r.baseline_failures ? " (GSL error status)" : "", r.baseline_ns / r.ns);
+                    r.baseline_failures ? " (GSL error status)" : "", r.baseline_ns / r.ns, equal);
+    }
+    std::printf("\n| scene | curve points | curve ns/point | single points ns/point (tol 1e-12) | ratio |\n");
+    std::printf("|---|---|---|---|---|\n");
+    for (const auto& c : curve_rows) {
+        auto it = reporter.ns_per_point.find(c.scene + "/curve");
+        const double curve_ns = it == reporter.ns_per_point.end() ? std::nan("") : it->second;
+        double single = std::nan("");
+        for (const auto& r : rows)
+            if (r.scene == c.scene && r.tolerance == 1e-12) single = r.ns;
+        std::printf("| %s | %ld | %.4g | %.4g | %.2f |\n", c.scene.c_str(), c.points, curve_ns, single, curve_ns / single);
     }
 }
 
@@ -414,6 +455,12 @@ int main(int argc, char** argv) {
              baseline_eq13, s.slow_baseline_points, cache, s);
 
     add_case("callables", "eq7", callable_scene(), 300, eq7_reference, eq1_baseline, s.baseline_points, cache, s);
+
+    add_curve("eq7", eq7_scene<double>(), 300, s.curve_points);
+    add_curve("eq8", eq8_scene<double>(), 80, s.curve_points);
+    add_curve("eq15", eq15_scene<double>(), 300, s.curve_points);
+    add_curve("eq13_weibull", eq13_scene<double>(), 300, s.curve_points / 10);
+    add_curve("callables", callable_scene(), 300, s.curve_points);
 
     table_reporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);

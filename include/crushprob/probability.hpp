@@ -25,6 +25,7 @@
 #include <crushprob/size/uniform_radius.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>
 #include <crushprob/strength/dependence.hpp>
+#include <crushprob/strength/detail/working_precision.hpp>
 #include <crushprob/strength/power_law.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
 
@@ -107,6 +108,21 @@ template <class Real>
 Real sqrt_of(const Real& v) {
     using std::sqrt;
     return sqrt(v);
+}
+
+/// erfc(√(βΦ/F̄)). erfc(a) turns a relative error η of a into about 2a²η of
+/// its value, and a² = t reaches hundreds here: so t is formed in the working
+/// precision (long double for double) and the rounding r of a = √t in Real is
+/// taken back by one Taylor term, erfc(a + r) ≈ erfc(a) − r (2/√π) e^{−a²}.
+template <class Real>
+Real erfc_of_root(const Real& beta, const Real& phi, const Real& mean_force) {
+    using std::exp;
+    using std::sqrt;
+    using W = strength_working_t<Real>;
+    const W t = W(beta) * W(phi) / W(mean_force);
+    const Real a = Real(sqrt(t));
+    const Real r = Real((t - W(a) * W(a)) / (2 * W(a)));
+    return fast_erfc(a) - r * boost::math::constants::two_div_root_pi<Real>() * exp(-a * a);
 }
 
 template <class Force, class Real>
@@ -604,21 +620,35 @@ void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Stren
     }
 }
 
+/// Fills the result from P, ln P and the estimated relative error.
 template <class Real>
-void finish(probability_result<Real>& result, const Real& log_value, const Real& rel_error) {
-    using std::exp;
+void finish(probability_result<Real>& result, const Real& value, const Real& log_value, const Real& rel_error) {
+    using std::abs;
     result.log_value = log_value;
-    result.value = exp(log_value);
+    result.value = value;
     // A quadrature can report an error below rounding; ln P is never better than
     // some ε times its own size (the scale shift carries that absolute error, and
     // model constants such as a normalised d are themselves rounded): measured
     // against 50 digits (tests/unit/test_fast_paths.cpp) up to ~40ε(1 + |ln P|).
-    using std::abs;
     const Real size = (boost::math::isfinite)(log_value) ? Real(abs(log_value)) : Real(0);
     const Real rounding = 64 * boost::math::tools::epsilon<Real>() * (1 + size);
     result.rel_error = rel_error > rounding ? rel_error : rounding;
     result.abs_error = result.rel_error * result.value;
     result.valid = result.within_domain && !(result.value > 1);
+}
+
+template <class Real>
+void finish(probability_result<Real>& result, const Real& log_value, const Real& rel_error) {
+    using std::exp;
+    finish(result, Real(exp(log_value)), log_value, rel_error);
+}
+
+/// The error of a closed form: rounding of a few special functions whose
+/// arguments carry ε-relative errors leaves ln P accurate to about ε|ln P|
+/// absolute, which is P's relative error.
+template <class Real>
+Real closed_form_error(const Real& log_value) {
+    return 16 * boost::math::tools::epsilon<Real>() * (1 + (log_value < 0 ? -log_value : log_value));
 }
 
 template <class Real>
@@ -798,12 +828,15 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
         // upper end takes off at most half of it, the plain difference loses at most
         // one bit, and P is its product with constants: no logarithm of special
         // functions, no incomplete gamma.
-        const Real e_lo = detail::fast_erfc(Real(sqrt(t_lo)));
-        const Real e_hi = detail::fast_erfc(Real(sqrt(t_hi)));
+        const Real e_lo = detail::erfc_of_root(force.beta(), strength.lower(), mean_force);
+        const Real e_hi = detail::erfc_of_root(force.beta(), strength.upper(), mean_force);
         if (e_lo >= detail::safe_log_threshold<Real>() && e_hi <= e_lo / 2) {
             const Real value = strength.k() * force.alpha() * boost::math::constants::root_pi<Real>() *
                                sqrt(Real(mean_force / force.beta())) / force.beta() * (e_lo - e_hi);
-            log_value = log(value);
+            // P itself, not e^{ln P}: the round trip would cost ε|ln P| relative.
+            const Real log_p = log(value);
+            detail::finish(result, value, log_p, detail::closed_form_error(log_p));
+            return result;
         } else {
             log_value = log(strength.k() * force.alpha() / force.beta()) + order * log(mean_force / force.beta()) +
                         log(boost::math::constants::root_pi<Real>()) +
@@ -823,10 +856,7 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
         log_value = log(strength.k() * force.alpha() / force.beta()) + order * log(mean_force / force.beta()) +
                     log_gamma_difference;
     }
-    // Rounding of a few special functions whose arguments carry ε-relative errors:
-    // ln P is accurate to about ε|ln P| absolute, which is P's relative error.
-    const Real rel_error = 16 * boost::math::tools::epsilon<Real>() * (1 + (log_value < 0 ? -log_value : log_value));
-    detail::finish(result, log_value, rel_error);
+    detail::finish(result, log_value, detail::closed_form_error(log_value));
     return result;
 }
 
