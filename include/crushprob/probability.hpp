@@ -84,10 +84,23 @@ constexpr bool needs_size_integral =
 template <class Real>
 struct log_integral {
     Real log_value = -std::numeric_limits<Real>::infinity();
+    /// The value itself where it is a normal number (else 0): as e^{shift}·sum it
+    /// keeps the accuracy of the sum, which e^{ln value} would lose to the rounding
+    /// of ln value (ε|ln P| relative: 3e-14 at P = 1e-65).
+    Real value = 0;
     Real rel_error = 0;
     std::size_t evaluations = 0;
     bool within_domain = true;
 };
+
+/// e^{shift}·sum where e^{shift} is a normal number, else 0 (the caller then
+/// takes e^{ln value}). The rounding of shift cancels: the integrand carried e^{−shift}.
+template <class Real>
+Real scaled_value(const Real& shift, const Real& sum) {
+    using std::exp;
+    const Real scale = exp(shift);
+    return scale >= safe_log_threshold<Real>() && (boost::math::isfinite)(scale) ? Real(scale * sum) : Real(0);
+}
 
 /// erfc in the fastest accurate form for the type: the C library's for the
 /// built-in floating types (a few ulps, a fraction of Boost's cost), Boost's otherwise.
@@ -513,6 +526,7 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
     out.evaluations = evaluations;
     if (!(sum > 0)) return out;
     out.log_value = shift + log(mass) + log(sum);
+    out.value = scaled_value(shift, Real(mass * sum));
     out.rel_error = (panels.error() + truncation + tail_error) / sum;
     return out;
 }
@@ -621,11 +635,13 @@ void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Stren
 }
 
 /// Fills the result from P, ln P and the estimated relative error.
+/// Fills the result from P (0: take e^{ln P}), ln P and the estimated relative error.
 template <class Real>
 void finish(probability_result<Real>& result, const Real& value, const Real& log_value, const Real& rel_error) {
     using std::abs;
+    using std::exp;
     result.log_value = log_value;
-    result.value = value;
+    result.value = value > 0 ? value : Real(exp(log_value));
     // A quadrature can report an error below rounding; ln P is never better than
     // some ε times its own size (the scale shift carries that absolute error, and
     // model constants such as a normalised d are themselves rounded): measured
@@ -635,12 +651,6 @@ void finish(probability_result<Real>& result, const Real& value, const Real& log
     result.rel_error = rel_error > rounding ? rel_error : rounding;
     result.abs_error = result.rel_error * result.value;
     result.valid = result.within_domain && !(result.value > 1);
-}
-
-template <class Real>
-void finish(probability_result<Real>& result, const Real& log_value, const Real& rel_error) {
-    using std::exp;
-    finish(result, Real(exp(log_value)), log_value, rel_error);
 }
 
 /// The error of a closed form: rounding of a few special functions whose
@@ -693,6 +703,7 @@ log_integral<Real> integrate_over_index_with(LogF&& log_f, const index_cuts<Real
     const Real sum = panels.value();
     if (!(sum > 0)) return out;
     out.log_value = shift + log(sum);
+    out.value = scaled_value(shift, sum);
     out.rel_error = panels.error() / sum;
     return out;
 }
@@ -727,7 +738,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
         const auto inner = strength_integral(g, h, mean_force, tolerance);
         result.evaluations = inner.evaluations;
         result.within_domain = inner.within_domain;
-        finish(result, inner.log_value, inner.rel_error);
+        finish(result, inner.value, inner.log_value, inner.rel_error);
         return result;
     } else {
         static_assert(!std::is_same_v<Size, no_size_model>,
@@ -755,7 +766,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             const auto outer = integrate_over_index(log_integrand, cuts, tolerance);
             result.evaluations = evaluations;
             result.within_domain = within_domain;
-            finish(result, outer.log_value, outer.rel_error);
+            finish(result, outer.value, outer.log_value, outer.rel_error);
             return result;
         } else {
             // Eq. 13: strength integral inside the size integral; the tolerance is
@@ -777,7 +788,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             const auto outer = integrate_over_index(log_integrand, cuts, Real(tolerance / 2));
             result.evaluations = evaluations;
             result.within_domain = within_domain;
-            finish(result, outer.log_value, Real(outer.rel_error + worst_inner_error));
+            finish(result, outer.value, outer.log_value, Real(outer.rel_error + worst_inner_error));
             return result;
         }
     }
@@ -856,7 +867,7 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
         log_value = log(strength.k() * force.alpha() / force.beta()) + order * log(mean_force / force.beta()) +
                     log_gamma_difference;
     }
-    detail::finish(result, log_value, detail::closed_form_error(log_value));
+    detail::finish(result, Real(0), log_value, detail::closed_form_error(log_value));
     return result;
 }
 
