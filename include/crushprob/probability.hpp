@@ -25,6 +25,7 @@
 #include <crushprob/size/uniform_radius.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>
 #include <crushprob/strength/dependence.hpp>
+#include <crushprob/strength/detail/working_precision.hpp>
 #include <crushprob/strength/power_law.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
 
@@ -83,10 +84,23 @@ constexpr bool needs_size_integral =
 template <class Real>
 struct log_integral {
     Real log_value = -std::numeric_limits<Real>::infinity();
+    /// The value itself where it is a normal number (else 0): as e^{shift}·sum it
+    /// keeps the accuracy of the sum, which e^{ln value} would lose to the rounding
+    /// of ln value (ε|ln P| relative: 3e-14 at P = 1e-65).
+    Real value = 0;
     Real rel_error = 0;
     std::size_t evaluations = 0;
     bool within_domain = true;
 };
+
+/// e^{shift}·sum where e^{shift} is a normal number, else 0 (the caller then
+/// takes e^{ln value}). The rounding of shift cancels: the integrand carried e^{−shift}.
+template <class Real>
+Real scaled_value(const Real& shift, const Real& sum) {
+    using std::exp;
+    const Real scale = exp(shift);
+    return scale >= safe_log_threshold<Real>() && (boost::math::isfinite)(scale) ? Real(scale * sum) : Real(0);
+}
 
 /// erfc in the fastest accurate form for the type: the C library's for the
 /// built-in floating types (a few ulps, a fraction of Boost's cost), Boost's otherwise.
@@ -107,6 +121,21 @@ template <class Real>
 Real sqrt_of(const Real& v) {
     using std::sqrt;
     return sqrt(v);
+}
+
+/// erfc(√(βΦ/F̄)). erfc(a) turns a relative error η of a into about 2a²η of
+/// its value, and a² = t reaches hundreds here: so t is formed in the working
+/// precision (long double for double) and the rounding r of a = √t in Real is
+/// taken back by one Taylor term, erfc(a + r) ≈ erfc(a) − r (2/√π) e^{−a²}.
+template <class Real>
+Real erfc_of_root(const Real& beta, const Real& phi, const Real& mean_force) {
+    using std::exp;
+    using std::sqrt;
+    using W = strength_working_t<Real>;
+    const W t = W(beta) * W(phi) / W(mean_force);
+    const Real a = Real(sqrt(t));
+    const Real r = Real((t - W(a) * W(a)) / (2 * W(a)));
+    return fast_erfc(a) - r * boost::math::constants::two_div_root_pi<Real>() * exp(-a * a);
 }
 
 template <class Force, class Real>
@@ -497,6 +526,7 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
     out.evaluations = evaluations;
     if (!(sum > 0)) return out;
     out.log_value = shift + log(mass) + log(sum);
+    out.value = scaled_value(shift, Real(mass * sum));
     out.rel_error = (panels.error() + truncation + tail_error) / sum;
     return out;
 }
@@ -604,21 +634,31 @@ void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Stren
     }
 }
 
+/// Fills the result from P, ln P and the estimated relative error.
+/// Fills the result from P (0: take e^{ln P}), ln P and the estimated relative error.
 template <class Real>
-void finish(probability_result<Real>& result, const Real& log_value, const Real& rel_error) {
+void finish(probability_result<Real>& result, const Real& value, const Real& log_value, const Real& rel_error) {
+    using std::abs;
     using std::exp;
     result.log_value = log_value;
-    result.value = exp(log_value);
+    result.value = value > 0 ? value : Real(exp(log_value));
     // A quadrature can report an error below rounding; ln P is never better than
     // some ε times its own size (the scale shift carries that absolute error, and
     // model constants such as a normalised d are themselves rounded): measured
     // against 50 digits (tests/unit/test_fast_paths.cpp) up to ~40ε(1 + |ln P|).
-    using std::abs;
     const Real size = (boost::math::isfinite)(log_value) ? Real(abs(log_value)) : Real(0);
     const Real rounding = 64 * boost::math::tools::epsilon<Real>() * (1 + size);
     result.rel_error = rel_error > rounding ? rel_error : rounding;
     result.abs_error = result.rel_error * result.value;
     result.valid = result.within_domain && !(result.value > 1);
+}
+
+/// The error of a closed form: rounding of a few special functions whose
+/// arguments carry ε-relative errors leaves ln P accurate to about ε|ln P|
+/// absolute, which is P's relative error.
+template <class Real>
+Real closed_form_error(const Real& log_value) {
+    return 16 * boost::math::tools::epsilon<Real>() * (1 + (log_value < 0 ? -log_value : log_value));
 }
 
 template <class Real>
@@ -663,6 +703,7 @@ log_integral<Real> integrate_over_index_with(LogF&& log_f, const index_cuts<Real
     const Real sum = panels.value();
     if (!(sum > 0)) return out;
     out.log_value = shift + log(sum);
+    out.value = scaled_value(shift, sum);
     out.rel_error = panels.error() / sum;
     return out;
 }
@@ -697,7 +738,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
         const auto inner = strength_integral(g, h, mean_force, tolerance);
         result.evaluations = inner.evaluations;
         result.within_domain = inner.within_domain;
-        finish(result, inner.log_value, inner.rel_error);
+        finish(result, inner.value, inner.log_value, inner.rel_error);
         return result;
     } else {
         static_assert(!std::is_same_v<Size, no_size_model>,
@@ -725,7 +766,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             const auto outer = integrate_over_index(log_integrand, cuts, tolerance);
             result.evaluations = evaluations;
             result.within_domain = within_domain;
-            finish(result, outer.log_value, outer.rel_error);
+            finish(result, outer.value, outer.log_value, outer.rel_error);
             return result;
         } else {
             // Eq. 13: strength integral inside the size integral; the tolerance is
@@ -747,7 +788,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             const auto outer = integrate_over_index(log_integrand, cuts, Real(tolerance / 2));
             result.evaluations = evaluations;
             result.within_domain = within_domain;
-            finish(result, outer.log_value, Real(outer.rel_error + worst_inner_error));
+            finish(result, outer.value, outer.log_value, Real(outer.rel_error + worst_inner_error));
             return result;
         }
     }
@@ -802,14 +843,19 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
         // upper end takes off at most half of it, the plain difference loses at most
         // one bit, and P is its product with constants: no logarithm of special
         // functions, no incomplete gamma.
-        const Real e_lo = detail::fast_erfc(Real(sqrt(t_lo)));
-        const Real e_hi = detail::fast_erfc(Real(sqrt(t_hi)));
+        const Real e_lo = detail::erfc_of_root(force.beta(), strength.lower(), mean_force);
+        const Real e_hi = detail::erfc_of_root(force.beta(), strength.upper(), mean_force);
         if (e_lo >= detail::safe_log_threshold<Real>() && e_hi <= e_lo / 2) {
             const Real value = strength.k() * force.alpha() * boost::math::constants::root_pi<Real>() *
                                sqrt(Real(mean_force / force.beta())) / force.beta() * (e_lo - e_hi);
-            log_value = (boost::math::isfinite)(value) && value >= detail::safe_log_threshold<Real>()
-                            ? Real(log(value))
-                            : Real(log_prefactor + log(boost::math::constants::root_pi<Real>()) + log(e_lo - e_hi));
+            if ((boost::math::isfinite)(value) && value >= detail::safe_log_threshold<Real>()) {
+                // P itself, not e^{ln P}: the round trip would cost ε|ln P| relative.
+                const Real log_p = log(value);
+                detail::finish(result, value, log_p, detail::closed_form_error(log_p));
+                return result;
+            }
+            // The product left the range of Real (extreme α or β): its logarithm has not.
+            log_value = log_prefactor + log(boost::math::constants::root_pi<Real>()) + log(e_lo - e_hi);
         } else {
             log_value = log_prefactor +
                         log(boost::math::constants::root_pi<Real>()) +
@@ -828,10 +874,7 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
         }
         log_value = log_prefactor + log_gamma_difference;
     }
-    // Rounding of a few special functions whose arguments carry ε-relative errors:
-    // ln P is accurate to about ε|ln P| absolute, which is P's relative error.
-    const Real rel_error = 16 * boost::math::tools::epsilon<Real>() * (1 + (log_value < 0 ? -log_value : log_value));
-    detail::finish(result, log_value, rel_error);
+    detail::finish(result, Real(0), log_value, detail::closed_form_error(log_value));
     return result;
 }
 
