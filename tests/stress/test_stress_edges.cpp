@@ -474,7 +474,7 @@ TEST(ClosedForms, StrengthModelsAgreeWithThemselvesAsCallables) {
 TEST(Regressions, CallableStrengthQuantileFindsARootThatUnderflows) {
     // Weibull(0.5, 300) has Φ(p) = 300 p² ≈ 3e-398 at p = 1e-200: no relative
     // tolerance can be met, and quantile threw computation_error, which made
-    // every P of such a callable strength at small F̄ throw.
+    // every P of such a callable strength throw (tanh–sinh samples u that small).
     const crushprob::weibull_strength<double> w(0.5, 300);
     const auto callable = crushprob::make_callable_strength<double>(
         [w](double p) { return w.pdf(p); }, [w](double p) { return w.cdf(p); }, [w](double p) { return w.survival(p); },
@@ -486,6 +486,17 @@ TEST(Regressions, CallableStrengthQuantileFindsARootThatUnderflows) {
         EXPECT_LE(phi, 2 * dbl_min) << p;
     }
     EXPECT_NEAR(callable.quantile(1e-10) / w.quantile(1e-10), 1.0, 1e-12);
+    // A root decades below the first bracket [0, 1]: Φ ≈ 8e-78 N for Weibull(3.48, 84)
+    // at p = 6e-276 (a tanh–sinh node); TOMS 748 ran out of its 500 iterations.
+    const crushprob::weibull_strength<double> w2(3.4828395777524301, 84.412776554692499);
+    const auto callable2 = crushprob::make_callable_strength<double>(
+        [w2](double p) { return w2.pdf(p); }, [w2](double p) { return w2.cdf(p); }, [w2](double p) { return w2.survival(p); },
+        0.0, std::numeric_limits<double>::infinity());
+    for (double p : {6.1282690682924326e-276, 1e-200, 1e-10, 0.3}) {
+        double phi = -1;
+        EXPECT_NO_THROW(phi = callable2.quantile(p)) << p;
+        EXPECT_NEAR(phi / w2.quantile(p), 1.0, 1e-12) << p;
+    }
 }
 
 TEST(Regressions, ForceSurvivalsStayFiniteInLogSpace) {

@@ -375,7 +375,7 @@ TEST(Tolerance, TighterNeverWorseAndTheEstimateBoundsTheTrueError) {
     // but ln S itself carries ~eps times the size of its terms (|d| up to 1e4
     // here) and the log-space shift and sum a few eps more, so wherever the
     // quadrature has converged the reported error is below the rounding actually
-    // incurred (the printed worst case: true error hundreds of times the estimate).
+    // incurred (the printed worst case: the true error tens of times the estimate).
     // The rate is printed above; restore this assertion with the lead's fix:
     //     EXPECT_GE(rate, 0.99);
     // Meanwhile the estimate must at least be an estimate, not noise: it bounds

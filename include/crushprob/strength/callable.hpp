@@ -101,7 +101,7 @@ public:
             if (from_top) return q - survival_inside(phi) / mass_;
             return Real(cdf_(phi)) / mass_ - p;
         };
-        const Real lo = lower_;
+        Real lo = lower_;
         Real hi = upper_;
         if ((boost::math::isinf)(upper_)) {
             // Grow the bracket geometrically: the root may lie anywhere above lower.
@@ -117,7 +117,24 @@ public:
                 hi = lower_ + width;
             }
         }
-        const Real f_lo = -p;
+        Real f_lo = -p;
+        if (lo == 0) {
+            // From lower = 0 the root may lie many decades below hi (a Weibull has
+            // Φ ∝ p^{1/m}: 1e-78 N at p = 6e-276, m = 3.5), and TOMS 748 on [0, hi]
+            // spends hundreds of iterations halving towards it. Shrink the bracket
+            // by factors of 2^10 first, which costs one cdf call per factor.
+            const Real step = 1024;
+            while (hi > boost::math::tools::min_value<Real>() * step) {
+                const Real below = hi / step;
+                const Real f_below = residual(below);
+                if (f_below < 0) {
+                    lo = below;
+                    f_lo = f_below;
+                    break;
+                }
+                hi = below;
+            }
+        }
         const Real f_hi = residual(hi);
         std::uintmax_t iterations = max_iterations;
         // (Non-const: Boost 1.74's eps_tolerance::operator() is not const.)
