@@ -112,10 +112,11 @@ std::vector<scene_case> size_independent_family(const std::string& family, std::
 }
 
 // Case counts: a 50-digit Eq. 6 or Eq. 15 point costs ~0.1 s, an Eq. 13 one
-// (nested) a minute; the whole binary should stay near a minute in Release.
+// (nested) minutes, so the Eq. 13 scene runs only when CRUSHPROB_STRESS_EQ13 is
+// set (the unit suite checks one Eq. 13 point against 50 digits every run).
 constexpr int scenes_per_family = 30;
 constexpr int eq15_scenes = 15;
-constexpr int eq13_scenes = 1;
+int eq13_scenes() { return std::getenv("CRUSHPROB_STRESS_EQ13") ? 1 : 0; }
 // Eq. 13 is judged only at the default tolerance: a 1e-15 reference suffices.
 constexpr double eq13_reference_tolerance = 1e-15;
 
@@ -159,7 +160,7 @@ const std::vector<scene_case>& family(const std::string& name) {
         }
     } else if (name == "two_regime x weibull_char") {
         rng g(seed + 6);
-        for (int n = 0; n < eq13_scenes; ++n) {
+        for (int n = 0; n < eq13_scenes(); ++n) {
             const auto force = draw_two_regime(g);
             const double shape = g.uniform(0.5, 50);
             const double sigma0 = g.log_uniform(1e6, 1e9);
@@ -229,6 +230,8 @@ class Sweep : public ::testing::TestWithParam<const char*> {};
 // Every invariant of issue 7 on every case of a family, at the default tolerance.
 TEST_P(Sweep, DoubleMatchesFiftyDigitsAndStaysAProbability) {
     const auto& cases = family(GetParam());
+    if (cases.empty() && std::string(GetParam()) == "two_regime x weibull_char")
+        GTEST_SKIP() << "Eq. 13 costs minutes of nested 50-digit quadrature: set CRUSHPROB_STRESS_EQ13=1";
     ASSERT_FALSE(cases.empty());
     std::size_t n = 0;
     double worst = 0;
