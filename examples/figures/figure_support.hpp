@@ -80,7 +80,8 @@ inline void run_dem(const options& o, const std::string& dir, const std::string&
     }
     fs::create_directories(dir);
     std::ostringstream cmd;
-    cmd << quoted(o.dem_binary) << " --particles " << o.particles << " --seed " << o.seed << " --width "
+    // Spinning OpenMP threads starve each other on a shared machine; passive waits do not.
+    cmd << "OMP_WAIT_POLICY=passive " << quoted(o.dem_binary) << " --particles " << o.particles << " --seed " << o.seed << " --width "
         << box_width(o.particles) << " --crush " << quoted(crush) << " --strain-max " << o.strain_max
         << " --threads " << o.threads << " --prepared " << quoted(sample_state(o))
         << " --out " << quoted(dir);
