@@ -25,7 +25,7 @@
 #include <crushprob/size/uniform_radius.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>
 #include <crushprob/strength/dependence.hpp>
-#include <crushprob/strength/detail/working_precision.hpp>
+#include <crushprob/core/working_precision.hpp>
 #include <crushprob/strength/power_law.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
 
@@ -131,7 +131,7 @@ template <class Real>
 Real erfc_of_root(const Real& beta, const Real& phi, const Real& mean_force) {
     using std::exp;
     using std::sqrt;
-    using W = strength_working_t<Real>;
+    using W = working_precision_t<Real>;
     const W t = W(beta) * W(phi) / W(mean_force);
     const Real a = Real(sqrt(t));
     const Real r = Real((t - W(a) * W(a)) / (2 * W(a)));
