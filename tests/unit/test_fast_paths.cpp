@@ -167,7 +167,8 @@ TEST(FastPaths, UserCallablesErrorEstimateBoundsTheTrueError) {
 }
 
 TEST(FastPaths, DeepTailsBelow1e300AreJudgedInLogSpace) {
-    // P underflows double there (Eq. 7 at 1 N is about e^-1500): only ln P compares.
+    EXPECT_LT(crush_probability(eq7<double>(), 0.2).log_value, -5000 * std::log(10.0));
+    // P underflows double there (Eq. 7 at 0.2 N is about 1e-5087): only ln P compares.
     const std::vector<double> deep{0.2, 0.4, 0.8};
     for (double f : deep) {
         EXPECT_LT(crush_probability(eq7<double>(), f).log_value, std::log(1e-300)) << f;
