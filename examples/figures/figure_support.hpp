@@ -193,7 +193,8 @@ public:
     void row(const T&... values) {
         std::size_t n = 0;
         ((out_ << (n++ ? "," : "") << values), ...);
-        out_ << "\n";
+        // Flushed row by row: gnuplot may read the file while this writer is still open.
+        out_ << "\n" << std::flush;
     }
     const std::string& path() const { return path_; }
 
