@@ -41,11 +41,9 @@ int main(int argc, char** argv) {
     figures::add_common_options(app, o, "out/fig6");
     CLI11_PARSE(app, argc, argv);
     try {
-        if (o.dem_binary.empty()) o.dem_binary = figures::default_dem_binary(argv[0]);
-        figures::fs::create_directories(o.out_dir);
-        const std::string base = o.reuse_dir.empty() ? o.out_dir : o.reuse_dir;
-        const std::string nocrush = !o.nocrush_dir.empty() ? o.nocrush_dir : base + "/nocrush";
-        const std::string crush = base + "/crush";
+        const auto runs = figures::resolve_runs(o, argv[0]);
+        const std::string& nocrush = runs.nocrush;
+        const std::string& crush = runs.crush;
         if (o.reuse_dir.empty()) {
             std::ofstream(o.out_dir + "/eq3.json") << eq3_scene << "\n";
             std::ostringstream levels;
@@ -132,19 +130,8 @@ int main(int argc, char** argv) {
         }
 
         // Figs. 4 and 6: the crushing run.
-        const figures::table series(crush + "/series.csv");
-        const auto strain = series.column("strain");
-        const auto stress = series.column("stress_axial_Pa");
-        const auto fmean = series.column("F_mean_max_N");
-        const auto crushed = series.column("crushed");
-        const auto fraction = series.column("crushed_fraction_active");
-        {
-            csv_writer fig4(out + "fig4_stress_crush_rate.csv", "strain,stress_axial_Pa,crushes_per_unit_strain");
-            for (std::size_t r = 1; r < series.size(); ++r) {
-                const double rate = (crushed[r] - crushed[r - 1]) / std::max(strain[r] - strain[r - 1], 1e-12);
-                fig4.row(strain[r], stress[r], rate);
-            }
-        }
+        const figures::crush_series series(crush);
+        series.write_crush_rate(out + "fig4_stress_crush_rate.csv");
         const auto eq7 = crushprob::make_scene(paper_eq1, eq3());
         const auto eq7_normalised = crushprob::make_scene(paper_eq1.normalised(), eq3());
         const auto eq8 = crushprob::make_scene(paper_eq2, eq3());
@@ -169,31 +156,9 @@ int main(int argc, char** argv) {
                          p, std::max(p - half, 0.0), p + half);
             }
         }
-        {
-            csv_writer sim(out + "fig6_simulation.csv", "F_mean_N,crushed_fraction_active,crushed,strain");
-            for (std::size_t r = 0; r < series.size(); ++r)
-                if (std::isfinite(fraction[r])) sim.row(fmean[r], fraction[r], crushed[r], strain[r]);
-        }
-
-        // The report's numbers: first crush, onset predicted for N active grains, and
-        // the F̄ up to which the simulation stays inside the binomial band of the
-        // kernel's empirical prediction (from the first crush on, the running maximum of F̄).
-        double first_crush_force = NAN, first_crush_strain = NAN, agree_until = NAN;
-        double running_max = 0;
-        bool left_band = false;
-        for (std::size_t r = 0; r < series.size(); ++r) {
-            running_max = std::max(running_max, fmean[r]);
-            if (crushed[r] > 0 && std::isnan(first_crush_force)) {
-                first_crush_force = running_max;
-                first_crush_strain = strain[r];
-            }
-            if (!std::isnan(first_crush_force) && !left_band && std::isfinite(fraction[r])) {
-                const double p = crush_probability(kernel_empirical, running_max, tolerance).value;
-                const double half = std::max(figures::binomial_half_width(p, n_active), 1.0 / n_active);
-                if (std::abs(fraction[r] - p) > half) left_band = true;
-                else agree_until = running_max;
-            }
-        }
+        series.write_simulation(out + "fig6_simulation.csv");
+        const auto agreed = figures::compare_with_prediction(
+            series, n_active, [&](double f) { return crush_probability(kernel_empirical, f, tolerance).value; });
         std::printf("active grains: %zu\n", active);
         if (eq1_fit)
             std::printf("kernel fit eq1: a %.4g b %.4g c %.4g d %.4g (chi2/dof %.3g, mass %.4g, mean %.4g)\n", eq1_fit->model.a(),
@@ -203,11 +168,11 @@ int main(int argc, char** argv) {
             std::printf("kernel fit eq2: alpha %.4g beta %.4g (chi2/dof %.3g, mass above 2 %.4g)\n", tail_fit->model.alpha(),
                         tail_fit->model.beta(), tail_fit->goodness.reduced_chi_squared, tail_fit->model.mass());
         std::printf("kernel empirical pdf: mass above f=2 %.4g\n", empirical.survival(2.0));
-        std::printf("first crush: F_mean %.4g N at strain %.4g\n", first_crush_force, first_crush_strain);
+        std::printf("first crush: F_mean %.4g N at strain %.4g\n", agreed.first_crush_force, agreed.first_crush_strain);
         std::printf("onset predicted (N P = 1, N = %zu): paper eq7 %.4g N, paper eq8 %.4g N, kernel empirical %.4g N\n", active,
                     crushprob::onset_mean_force(eq7, n_active), crushprob::onset_mean_force(eq8, n_active),
                     crushprob::onset_mean_force(kernel_empirical, n_active, tolerance));
-        std::printf("simulation inside the binomial band of the kernel prediction up to F_mean %.4g N\n", agree_until);
+        std::printf("simulation inside the binomial band of the kernel prediction up to F_mean %.4g N\n", agreed.agree_until);
 
         // PNGs.
         figures::plot(out + "fig1.gp", figures::png_header(out + "fig1.png", "Fig. 1: pdf of normal contact force / mean") +

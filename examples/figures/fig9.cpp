@@ -33,11 +33,9 @@ int main(int argc, char** argv) {
     figures::add_common_options(app, o, "out/fig9");
     CLI11_PARSE(app, argc, argv);
     try {
-        if (o.dem_binary.empty()) o.dem_binary = figures::default_dem_binary(argv[0]);
-        figures::fs::create_directories(o.out_dir);
-        const std::string base = o.reuse_dir.empty() ? o.out_dir : o.reuse_dir;
-        const std::string nocrush = !o.nocrush_dir.empty() ? o.nocrush_dir : base + "/nocrush";
-        const std::string crush = base + "/crush";
+        const auto runs = figures::resolve_runs(o, argv[0]);
+        const std::string& nocrush = runs.nocrush;
+        const std::string& crush = runs.crush;
         if (o.reuse_dir.empty()) {
             if (o.nocrush_dir.empty()) figures::run_dem(o, nocrush, "none", "2e6,4e6,8e6");
             figures::run_dem(o, crush, "stress:40e6", "");
@@ -108,23 +106,15 @@ int main(int argc, char** argv) {
         }
 
         // Figs. 5 and 9.
-        const figures::table series(crush + "/series.csv");
-        const auto strain = series.column("strain");
-        const auto stress = series.column("stress_axial_Pa");
-        const auto fmean = series.column("F_mean_max_N");
-        const auto crushed = series.column("crushed");
-        const auto fraction = series.column("crushed_fraction_active");
-        {
-            csv_writer fig5(out + "fig5_stress_crush_rate.csv", "strain,stress_axial_Pa,crushes_per_unit_strain");
-            for (std::size_t r = 1; r < series.size(); ++r)
-                fig5.row(strain[r], stress[r], (crushed[r] - crushed[r - 1]) / std::max(strain[r] - strain[r - 1], 1e-12));
-        }
+        const figures::crush_series series(crush);
+        series.write_crush_rate(out + "fig5_stress_crush_rate.csv");
         const crushprob::characteristic_stress_strength<double> strength(sigma_crush);
         const crushprob::uniform_radius<double> radii(r_min, r_max);
         const auto paper_scene = crushprob::make_scene(paper_g, strength, radii);
         const auto paper_normalised_scene = crushprob::make_scene(paper_g.normalised(), strength, radii);
         const auto kernel_scene = crushprob::make_scene(g_fit.model, strength, radii);
         const double n_active = double(active);
+        series.write_simulation(out + "fig9_simulation.csv");
         {
             csv_writer fig9(out + "fig9_probability.csv", "F_mean_N,paper_eq15,paper_eq15_normalised,kernel_eq15,band_low,band_high");
             for (double f = 5; f <= 250; f += 1) {
@@ -133,9 +123,6 @@ int main(int argc, char** argv) {
                 fig9.row(f, crush_probability(paper_scene, f).value, crush_probability(paper_normalised_scene, f).value, p,
                          std::max(p - half, 0.0), p + half);
             }
-            csv_writer sim(out + "fig9_simulation.csv", "F_mean_N,crushed_fraction_active,crushed,strain");
-            for (std::size_t r = 0; r < series.size(); ++r)
-                if (std::isfinite(fraction[r])) sim.row(fmean[r], fraction[r], crushed[r], strain[r]);
         }
 
         // Beyond the paper: surviving fraction by grain size at the F̄ of each snapshot
@@ -163,26 +150,16 @@ int main(int argc, char** argv) {
             }
         }
 
-        double first_crush_force = NAN, agree_until = NAN, running_max = 0;
-        bool left_band = false;
-        for (std::size_t r = 0; r < series.size(); ++r) {
-            running_max = std::max(running_max, fmean[r]);
-            if (crushed[r] > 0 && std::isnan(first_crush_force)) first_crush_force = running_max;
-            if (!std::isnan(first_crush_force) && !left_band && std::isfinite(fraction[r])) {
-                const double p = crush_probability(kernel_scene, running_max).value;
-                const double half = std::max(figures::binomial_half_width(p, n_active), 1.0 / n_active);
-                if (std::abs(fraction[r] - p) > half) left_band = true;
-                else agree_until = running_max;
-            }
-        }
+        const auto agreed = figures::compare_with_prediction(
+            series, n_active, [&](double f) { return crush_probability(kernel_scene, f).value; });
         std::printf("active grains: %zu\n", active);
         std::printf("kernel fit eq11:");
         for (const auto& p : g_fit.parameters) std::printf(" %s %.4g(%.2g)", p.name.c_str(), p.value, p.standard_error);
         std::printf("  chi2/dof %.3g\n", g_fit.goodness.reduced_chi_squared);
-        std::printf("first crush: F_mean %.4g N\n", first_crush_force);
+        std::printf("first crush: F_mean %.4g N at strain %.4g\n", agreed.first_crush_force, agreed.first_crush_strain);
         std::printf("onset predicted (N P = 1, N = %zu): paper eq15 %.4g N, kernel eq15 %.4g N\n", active,
                     crushprob::onset_mean_force(paper_scene, n_active), crushprob::onset_mean_force(kernel_scene, n_active));
-        std::printf("simulation inside the binomial band of the kernel prediction up to F_mean %.4g N\n", agree_until);
+        std::printf("simulation inside the binomial band of the kernel prediction up to F_mean %.4g N\n", agreed.agree_until);
 
         figures::plot(out + "fig5.gp", figures::png_header(out + "fig5.png", "Fig. 5: axial stress and crush rate (strength a function of size)", 900, 500) +
             "set xlabel 'axial strain'\nset ylabel 'axial stress [MPa]'\nset y2label 'crushes per unit strain'\nset y2tics\nset ytics nomirror\n"

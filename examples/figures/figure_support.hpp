@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -220,6 +221,80 @@ inline std::string png_header(const std::string& png, const std::string& title, 
 /// Counting binomial band: P ± 2 √(P(1−P)/N), the spread of a crushed fraction among N
 /// independent grains.
 inline double binomial_half_width(double p, double n) { return 2 * std::sqrt(std::max(p * (1 - p), 0.0) / n); }
+
+/// Where a figure's two runs live: `--reuse DIR` analyses DIR/nocrush and DIR/crush,
+/// `--nocrush DIR` shares a finished no-crush run, otherwise both go under --out.
+struct run_dirs {
+    std::string nocrush, crush;
+};
+
+inline run_dirs resolve_runs(options& o, const char* argv0) {
+    if (o.dem_binary.empty()) o.dem_binary = default_dem_binary(argv0);
+    fs::create_directories(o.out_dir);
+    const std::string base = o.reuse_dir.empty() ? o.out_dir : o.reuse_dir;
+    return {!o.nocrush_dir.empty() ? o.nocrush_dir : base + "/nocrush", base + "/crush"};
+}
+
+/// The columns of a crushing run's series.csv that the figures use.
+struct crush_series {
+    std::vector<double> strain, stress, mean_force, crushed, fraction;
+    explicit crush_series(const std::string& dir) {
+        const table t(dir + "/series.csv");
+        strain = t.column("strain");
+        stress = t.column("stress_axial_Pa");
+        mean_force = t.column("F_mean_max_N");
+        crushed = t.column("crushed");
+        fraction = t.column("crushed_fraction_active");
+    }
+    std::size_t size() const { return strain.size(); }
+
+    /// Axial stress and crushes per unit strain (the paper's Figs. 4 and 5).
+    void write_crush_rate(const std::string& path) const;
+    /// Crushed fraction of the active grains against F̄ (the simulation curve of Figs. 6 and 9).
+    void write_simulation(const std::string& path) const;
+};
+
+/// The first crush, and the F̄ up to which the simulation stays inside the binomial
+/// band of a prediction: from the first crush on, the simulated crushed fraction must
+/// lie within P ± max(2√(P(1−P)/N), 1/N) at the running maximum of F̄.
+struct agreement {
+    double first_crush_force = NAN, first_crush_strain = NAN, agree_until = NAN;
+};
+
+template <class Predict>
+agreement compare_with_prediction(const crush_series& s, double n_active, Predict&& probability_at) {
+    agreement a;
+    double running_max = 0;
+    bool left_band = false;
+    for (std::size_t r = 0; r < s.size(); ++r) {
+        running_max = std::max(running_max, s.mean_force[r]);
+        if (s.crushed[r] > 0 && std::isnan(a.first_crush_force)) {
+            a.first_crush_force = running_max;
+            a.first_crush_strain = s.strain[r];
+        }
+        if (!std::isnan(a.first_crush_force) && !left_band && std::isfinite(s.fraction[r])) {
+            const double p = probability_at(running_max);
+            const double half = std::max(binomial_half_width(p, n_active), 1.0 / n_active);
+            if (std::abs(s.fraction[r] - p) > half)
+                left_band = true;
+            else
+                a.agree_until = running_max;
+        }
+    }
+    return a;
+}
+
+inline void crush_series::write_crush_rate(const std::string& path) const {
+    csv_writer out(path, "strain,stress_axial_Pa,crushes_per_unit_strain");
+    for (std::size_t r = 1; r < size(); ++r)
+        out.row(strain[r], stress[r], (crushed[r] - crushed[r - 1]) / std::max(strain[r] - strain[r - 1], 1e-12));
+}
+
+inline void crush_series::write_simulation(const std::string& path) const {
+    csv_writer out(path, "F_mean_N,crushed_fraction_active,crushed,strain");
+    for (std::size_t r = 0; r < size(); ++r)
+        if (std::isfinite(fraction[r])) out.row(mean_force[r], fraction[r], crushed[r], strain[r]);
+}
 
 }  // namespace figures
 
