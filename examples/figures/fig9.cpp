@@ -176,6 +176,10 @@ int main(int argc, char** argv) {
             "plot '" + out + "fig9_probability.csv' using 1:5:6 with filledcurves fs transparent solid 0.2 noborder title 'binomial band (kernel fit)', "
             "'' using 1:2 with lines lw 2 title 'paper Eq. 15', '' using 1:4 with lines lw 2 title 'kernel fit of Eq. 11, Eq. 15', "
             "'" + out + "fig9_simulation.csv' using 1:2 with lines lw 2 lc rgb 'black' title 'crushing simulation'\n");
+        figures::plot(out + "grading.gp", figures::png_header(out + "grading.png", "Surviving fraction by grain size: Eq. 15 per radius (lines) vs simulation (points)", 900, 600) +
+            "set xlabel 'radius [mm]'\nset ylabel 'surviving fraction'\nset key bottom right\n"
+            "plot for [f in '60 90 120 150'] '" + out + "grading_survival_by_size.csv' using ($1==f+0?$2:1/0):3 with linespoints title sprintf('predicted, F_mean = %s N', f), "
+            "for [f in '60 90 120 150'] '' using ($1==f+0?$2:1/0):4 with points pt 7 ps 1.5 title sprintf('simulated, F_mean = %s N', f)\n");
         std::printf("fig9: wrote CSV and PNG files into %s\n", o.out_dir.c_str());
     } catch (const std::exception& error) {
         std::fprintf(stderr, "%s\n", error.what());
