@@ -42,6 +42,14 @@ collision_outcome collide(dem::simulation& sim, double approach_speed, bool agai
     return out;
 }
 
+/// Two spheres on the x axis 0.2 um apart, approaching each other at v each.
+std::vector<dem::particle_spec> head_on_pair(double v) {
+    std::vector<dem::particle_spec> p(2);
+    p[0] = {0, radius, -radius - 1e-7, 0, 0, v, 0, 0, 0, 0, 0};
+    p[1] = {1, radius, radius + 1e-7, 0, 0, -v, 0, 0, 0, 0, 0};
+    return p;
+}
+
 dem::run_settings fine_steps(double mass, double stiffness) {
     dem::run_settings run;
     // 2e-4 of the natural time scale: the collision takes ~16000 steps, so
@@ -56,10 +64,7 @@ TEST(Collision, TwoSpheresHeadOnUndamped) {
     const dem::contact_law law = dem_test::undamped_law();
     const double m = dem::simulation::mass_of(radius, law.density);
     const double v = 0.1;
-    std::vector<dem::particle_spec> p(2);
-    p[0] = {0, radius, -radius - 1e-7, 0, 0, v, 0, 0, 0, 0, 0};
-    p[1] = {1, radius, radius + 1e-7, 0, 0, -v, 0, 0, 0, 0, 0};
-    dem::simulation sim(p, cube(0.02), law, fine_steps(m, law.ball_normal_stiffness));
+    dem::simulation sim(head_on_pair(v), cube(0.02), law, fine_steps(m, law.ball_normal_stiffness));
     const collision_outcome c = collide(sim, 2 * v, false);
 
     const double k_effective = law.ball_normal_stiffness / 2;  // two springs in series
@@ -98,10 +103,7 @@ TEST(Collision, ViscousRestitutionMatchesTheDampedOscillator) {
     law.viscous_normal_rate = 0.2 * omega0;
     const double omega_d = std::sqrt(omega0 * omega0 - 0.25 * law.viscous_normal_rate * law.viscous_normal_rate);
     const double v = 0.1;
-    std::vector<dem::particle_spec> p(2);
-    p[0] = {0, radius, -radius - 1e-7, 0, 0, v, 0, 0, 0, 0, 0};
-    p[1] = {1, radius, radius + 1e-7, 0, 0, -v, 0, 0, 0, 0, 0};
-    dem::simulation sim(p, cube(0.02), law, fine_steps(m, law.ball_normal_stiffness));
+    dem::simulation sim(head_on_pair(v), cube(0.02), law, fine_steps(m, law.ball_normal_stiffness));
     const collision_outcome c = collide(sim, 2 * v, false);
     EXPECT_NEAR(c.restitution, std::exp(-law.viscous_normal_rate * pi / (2 * omega_d)), 1e-4);
     EXPECT_NEAR(c.duration, pi / omega_d, 2 * sim.timestep() + 1e-4 * pi / omega_d);
@@ -110,10 +112,7 @@ TEST(Collision, ViscousRestitutionMatchesTheDampedOscillator) {
 TEST(Collision, LocalDampingRestitutionIsSqrtOfOneMinusOverOnePlusAlpha) {
     const dem::contact_law law;  // alpha = 0.7
     const double m = dem::simulation::mass_of(radius, law.density);
-    std::vector<dem::particle_spec> p(2);
-    p[0] = {0, radius, -radius - 1e-7, 0, 0, 0.1, 0, 0, 0, 0, 0};
-    p[1] = {1, radius, radius + 1e-7, 0, 0, -0.1, 0, 0, 0, 0, 0};
-    dem::simulation sim(p, cube(0.02), law, fine_steps(m, law.ball_normal_stiffness));
+    dem::simulation sim(head_on_pair(0.1), cube(0.02), law, fine_steps(m, law.ball_normal_stiffness));
     const collision_outcome c = collide(sim, 0.2, false);
     // Loading against (1 + alpha) k, unloading against (1 - alpha) k: the
     // energy ratio of a linear contact is (1 - alpha) / (1 + alpha).

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -152,6 +153,84 @@ TEST(System, WritingOutputDoesNotChangeTheRun) {
     EXPECT_TRUE(same_state(quiet, noisy));
     std::remove((dir + "/dem_particles.csv").c_str());
     std::remove((dir + "/dem_contacts.csv").c_str());
+}
+
+namespace {
+bool same_positions_and_velocities(const dem::simulation& a, const dem::simulation& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a.id(i) != b.id(i) || a.x(i) != b.x(i) || a.y(i) != b.y(i) || a.z(i) != b.z(i) || a.vx(i) != b.vx(i) ||
+            a.vy(i) != b.vy(i) || a.vz(i) != b.vz(i) || a.wx(i) != b.wx(i) || a.wy(i) != b.wy(i) ||
+            a.wz(i) != b.wz(i) || a.max_normal_force(i) != b.max_normal_force(i))
+            return false;
+    return a.walls().position == b.walls().position;
+}
+}  // namespace
+
+TEST(System, SaveAndRestoreContinuesBitForBit) {
+    // A loaded sample under compression, with sliding contacts and crushing:
+    // N steps straight against N/2, save, load, N/2.
+    auto sample = dem_test::small_jammed_sample(400, 0.02, 19);
+    dem::run_settings run;
+    run.timestep = sample->timestep();
+    run.threads = 2;  // the loaded simulation gets its own thread count; results do not depend on it
+    constexpr std::int64_t half = 600;
+    const double margin = 6e-3;
+    std::vector<double> forces;
+    for (std::size_t i = 0; i < sample->size(); ++i)
+        if (sample->in_crush_zone(i)) forces.push_back(sample->max_normal_force(i));
+    std::sort(forces.begin(), forces.end());
+    // After the prepared sample relaxes, its largest force in the zone is
+    // ~0.89 of the initial one: a grain or so crushes early in the run.
+    const std::vector<double> strengths(sample->size(), 0.885 * forces.back());
+    auto start = [&](dem::simulation& sim) {
+        sim.set_crushing(strengths, margin);
+        sim.set_wall_velocity(dem::z_min, 0.2);
+        sim.set_wall_velocity(dem::z_max, -0.2);
+    };
+    dem::simulation straight = *sample;
+    start(straight);
+    straight.run(2 * half);
+
+    dem::simulation first = *sample;
+    start(first);
+    first.run(half);
+    ASSERT_GT(first.crushed_count(), 0) << "the saved state must have lost particles, to cover removal";
+    const std::string path = ::testing::TempDir() + "/dem_split.state";
+    dem::save_state(first, path);
+    auto resumed = dem::load_state(path, first.law(), run);
+    resumed->set_crushing(strengths, margin);
+    resumed->run(half);
+    EXPECT_TRUE(same_positions_and_velocities(straight, *resumed));
+    EXPECT_EQ(resumed->steps_taken(), straight.steps_taken());
+    EXPECT_EQ(resumed->crushed_count(), straight.crushed_count());
+    EXPECT_EQ(resumed->neighbour_list_builds(), straight.neighbour_list_builds());
+
+    // What the test guards against: the same split with the particles only
+    // (fresh shear springs, as format-1 state files did) is not the same run.
+    dem::simulation fresh(first.particles(), first.walls(), first.law(), run);
+    fresh.set_crushing(strengths, margin);
+    fresh.run(half);
+    EXPECT_FALSE(same_positions_and_velocities(straight, fresh));
+    std::remove(path.c_str());
+}
+
+TEST(System, InconsistentCheckpointIsRejected) {
+    auto sample = dem_test::small_jammed_sample(100, 0.014, 23);
+    dem::run_settings run;
+    run.timestep = sample->timestep();
+    auto c = sample->save_checkpoint();
+    ASSERT_FALSE(c.pair_j.empty());
+    c.pair_j.front() = 0;  // not a later particle than the row's
+    try {
+        dem::simulation bad(c, sample->law(), run);
+        ADD_FAILURE() << "an inconsistent checkpoint was accepted";
+    } catch (const dem::invalid_configuration& e) {
+        EXPECT_NE(std::string(e.what()).find("pair_j"), std::string::npos) << e.what();
+    }
+    c = sample->save_checkpoint();
+    c.history.pop_back();
+    EXPECT_THROW(dem::simulation(c, sample->law(), run), dem::invalid_configuration);
 }
 
 TEST(System, ParticlesReachingTheirStrengthInTheZoneAreRemovedAtOnce) {

@@ -61,17 +61,17 @@ std::unique_ptr<dem::simulation> make_sample(const options& o, const dem::contac
     prep.target_porosity = o.porosity;
     prep.width = o.width;
     if (!o.prepared_file.empty() && std::filesystem::exists(o.prepared_file)) {
-        const dem::saved_state state = dem::load_state(o.prepared_file);
-        if (state.particles.size() != o.particles)
-            throw dem::invalid_configuration("crushprob-dem: parameter '--prepared' holds " +
-                                             std::to_string(state.particles.size()) + " particles, --particles is " +
-                                             std::to_string(o.particles));
         dem::run_settings run;
         run.timestep = dem::reference_timestep(prep.radius_min, law, o.timestep_factor);
         run.threads = o.threads;
         run.skin = prep.skin;
+        auto sim = dem::load_state(o.prepared_file, law, run, &std::cerr);
+        if (sim->size() != o.particles)
+            throw dem::invalid_configuration("crushprob-dem: parameter '--prepared' holds " +
+                                             std::to_string(sim->size()) + " particles, --particles is " +
+                                             std::to_string(o.particles));
         std::cerr << "loaded prepared sample from " << o.prepared_file << '\n';
-        return std::make_unique<dem::simulation>(state.particles, state.walls, law, run);
+        return sim;
     }
     const auto start = std::chrono::steady_clock::now();
     auto sim = dem::prepare_sample(prep, &std::cerr);

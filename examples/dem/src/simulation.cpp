@@ -77,8 +77,11 @@ struct keyed_shear {
     double s[3];  // displacement of the higher id relative to the lower id
 };
 
+// An empty array (the accelerations before the first force evaluation, the
+// build positions before the first build) stays empty.
 template <class T>
 void permute(std::vector<T>& data, const std::vector<std::uint32_t>& order) {
+    if (data.empty()) return;
     std::vector<T> sorted(data.size());
     for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = data[order[k]];
     data.swap(sorted);
@@ -98,12 +101,95 @@ double sign(double v) { return static_cast<double>((v > 0) - (v < 0)); }
 
 }  // namespace
 
+template <class F>
+void simulation::for_each_particle_array(F&& f) {
+    f(id_);
+    for (std::vector<double>* data :
+         {&reference_radius_, &radius_, &mass_, &inv_mass_, &inv_inertia_, &x_, &y_, &z_, &vx_, &vy_, &vz_, &wx_,
+          &wy_, &wz_, &ax_, &ay_, &az_, &alx_, &aly_, &alz_, &max_normal_force_, &strength_, &x0_, &y0_, &z0_})
+        f(*data);
+}
+
 double simulation::mass_of(double radius, double density) {
     return density * 4.0 / 3.0 * pi * radius * radius * radius;
 }
 
 simulation::simulation(const std::vector<particle_spec>& particles, const box_walls& walls,
                        const contact_law& law, const run_settings& settings)
+    : simulation(particles, walls, law, settings, unstarted{}) {
+    build_neighbour_list();
+    compute_forces(0.0);
+    check_finite_or_throw();
+}
+
+simulation::simulation(const checkpoint& state, const contact_law& law, const run_settings& settings)
+    : simulation(state.particles, state.walls, law, settings, unstarted{}) {
+    const std::size_t n = size();
+    auto require_size = [&](const char* what, std::size_t got, std::size_t wanted) {
+        if (got != wanted)
+            reject(std::string("checkpoint ") + what, "must hold " + std::to_string(wanted) + " values",
+                   std::to_string(got));
+    };
+    require_size("reference_radius", state.reference_radius.size(), n);
+    for (const auto* v : {&state.ax, &state.ay, &state.az, &state.alx, &state.aly, &state.alz,
+                          &state.max_normal_force, &state.x0, &state.y0, &state.z0})
+        require_size("per-particle array", v->size(), n);
+    require_size("pair_first", state.pair_first.size(), n + 1);
+    const std::size_t pairs = state.pair_j.size();
+    require_size("history", state.history.size(), pairs);
+    require_size("result", state.result.size(), pairs);
+    if (state.pair_first.front() != 0 || state.pair_first.back() != pairs)
+        reject("checkpoint pair_first", "must run from 0 to the number of pairs " + std::to_string(pairs),
+               std::to_string(state.pair_first.front()) + " .. " + std::to_string(state.pair_first.back()));
+    for (std::size_t i = 0; i < n; ++i) {
+        if (state.pair_first[i + 1] < state.pair_first[i])
+            reject("checkpoint pair_first[" + std::to_string(i + 1) + "]", "must not decrease",
+                   std::to_string(state.pair_first[i + 1]));
+        for (std::uint32_t p = state.pair_first[i]; p < state.pair_first[i + 1]; ++p)
+            if (state.pair_j[p] <= i || state.pair_j[p] >= n)
+                reject("checkpoint pair_j[" + std::to_string(p) + "]",
+                       "must name a later particle than " + std::to_string(i) + " (half list of " +
+                           std::to_string(n) + " particles)",
+                       std::to_string(state.pair_j[p]));
+    }
+    reference_radius_ = state.reference_radius;
+    max_reference_radius_ = *std::max_element(reference_radius_.begin(), reference_radius_.end());
+    set_radius_scale(state.radius_scale);
+    for (std::size_t i = 0; i < n; ++i)
+        if (radius_[i] != state.particles[i].radius)
+            reject("checkpoint particle " + std::to_string(id_[i]) + " radius",
+                   "must equal radius_scale * reference_radius = " + format(radius_[i]),
+                   format(state.particles[i].radius));
+    radius_scale_at_build_ = state.radius_scale_at_build;
+    ax_ = state.ax, ay_ = state.ay, az_ = state.az;
+    alx_ = state.alx, aly_ = state.aly, alz_ = state.alz;
+    max_normal_force_ = state.max_normal_force;
+    x0_ = state.x0, y0_ = state.y0, z0_ = state.z0;
+    pair_first_ = state.pair_first, pair_j_ = state.pair_j;
+    history_ = state.history, result_ = state.result;
+    index_second_members();
+    steps_ = state.steps, builds_ = state.builds, crushed_total_ = state.crushed;
+    check_finite_or_throw();
+}
+
+simulation::checkpoint simulation::save_checkpoint() const {
+    checkpoint state;
+    state.walls = walls_;
+    state.steps = steps_, state.builds = builds_, state.crushed = crushed_total_;
+    state.radius_scale = radius_scale_, state.radius_scale_at_build = radius_scale_at_build_;
+    state.particles = particles();
+    state.reference_radius = reference_radius_;
+    state.ax = ax_, state.ay = ay_, state.az = az_;
+    state.alx = alx_, state.aly = aly_, state.alz = alz_;
+    state.max_normal_force = max_normal_force_;
+    state.x0 = x0_, state.y0 = y0_, state.z0 = z0_;
+    state.pair_first = pair_first_, state.pair_j = pair_j_;
+    state.history = history_, state.result = result_;
+    return state;
+}
+
+simulation::simulation(const std::vector<particle_spec>& particles, const box_walls& walls,
+                       const contact_law& law, const run_settings& settings, unstarted)
     : law_(law), k_(law), settings_(settings), dt_(settings.timestep), walls_(walls) {
     validate_law(law_);
     for (int w = 0; w < 6; ++w) {
@@ -167,9 +253,6 @@ simulation::simulation(const std::vector<particle_spec>& particles, const box_wa
     alx_.assign(n, 0), aly_.assign(n, 0), alz_.assign(n, 0);
     max_normal_force_.assign(n, 0);
     strength_.assign(n, std::numeric_limits<double>::infinity());
-    build_neighbour_list();
-    compute_forces(0.0);
-    check_finite_or_throw();
 }
 
 double simulation::timestep_limit() const {
@@ -316,17 +399,7 @@ void simulation::build_neighbour_list() {
         std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
         for (std::size_t i = 0; i < n; ++i) order[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
     }
-    permute(id_, order);
-    permute(reference_radius_, order), permute(radius_, order), permute(mass_, order);
-    permute(inv_mass_, order), permute(inv_inertia_, order);
-    permute(x_, order), permute(y_, order), permute(z_, order);
-    permute(vx_, order), permute(vy_, order), permute(vz_, order);
-    permute(wx_, order), permute(wy_, order), permute(wz_, order);
-    if (!ax_.empty()) {
-        permute(ax_, order), permute(ay_, order), permute(az_, order);
-        permute(alx_, order), permute(aly_, order), permute(alz_, order);
-        permute(max_normal_force_, order), permute(strength_, order);
-    }
+    for_each_particle_array([&](auto& data) { permute(data, order); });
     permute(cell_index, order);
 
     pair_first_.assign(n + 1, 0);
@@ -360,17 +433,7 @@ void simulation::build_neighbour_list() {
     }
 
     const std::size_t pairs = pair_j_.size();
-    j_first_.assign(n + 1, 0);
-    for (std::size_t p = 0; p < pairs; ++p) ++j_first_[pair_j_[p] + 1];
-    for (std::size_t i = 0; i < n; ++i) j_first_[i + 1] += j_first_[i];
-    j_pairs_.resize(pairs);
-    {
-        std::vector<std::uint32_t> fill(j_first_.begin(), j_first_.end() - 1);
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p)
-                j_pairs_[fill[pair_j_[p]]++] = p;
-    }
-
+    index_second_members();
     history_.assign(pairs, pair_history{{0, 0, 0}});
     result_.assign(pairs, pair_result{0, 0, 0, 0, 0, 0, 0, 0});
     if (!saved.empty())
@@ -389,6 +452,17 @@ void simulation::build_neighbour_list() {
     x0_ = x_, y0_ = y_, z0_ = z_;
     radius_scale_at_build_ = radius_scale_;
     ++builds_;
+}
+
+void simulation::index_second_members() {
+    const std::size_t n = size(), pairs = pair_j_.size();
+    j_first_.assign(n + 1, 0);
+    for (std::size_t p = 0; p < pairs; ++p) ++j_first_[pair_j_[p] + 1];
+    for (std::size_t i = 0; i < n; ++i) j_first_[i + 1] += j_first_[i];
+    j_pairs_.resize(pairs);
+    std::vector<std::uint32_t> fill(j_first_.begin(), j_first_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) j_pairs_[fill[pair_j_[p]]++] = p;
 }
 
 // ---------------------------------------------------------------------------
@@ -639,16 +713,7 @@ void simulation::remove_particles(const std::vector<std::size_t>& indices) {
     // carries the springs over by particle ids.
     std::vector<std::uint32_t> old_first = pair_first_, old_j = pair_j_;
     std::vector<std::int64_t> old_id = id_;
-    keep_only(id_, keep);
-    keep_only(reference_radius_, keep), keep_only(radius_, keep), keep_only(mass_, keep);
-    keep_only(inv_mass_, keep), keep_only(inv_inertia_, keep);
-    keep_only(x_, keep), keep_only(y_, keep), keep_only(z_, keep);
-    keep_only(vx_, keep), keep_only(vy_, keep), keep_only(vz_, keep);
-    keep_only(wx_, keep), keep_only(wy_, keep), keep_only(wz_, keep);
-    keep_only(ax_, keep), keep_only(ay_, keep), keep_only(az_, keep);
-    keep_only(alx_, keep), keep_only(aly_, keep), keep_only(alz_, keep);
-    keep_only(max_normal_force_, keep), keep_only(strength_, keep);
-    keep_only(x0_, keep), keep_only(y0_, keep), keep_only(z0_, keep);
+    for_each_particle_array([&](auto& data) { keep_only(data, keep); });
     // Re-express the old list in new indices, dropping pairs of removed particles.
     std::vector<std::uint32_t> new_index(keep.size(), 0);
     std::uint32_t next = 0;

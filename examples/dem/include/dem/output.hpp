@@ -7,6 +7,8 @@
 
 #include "dem/simulation.hpp"
 
+#include <iosfwd>
+#include <memory>
 #include <string>
 
 namespace crushprob::dem {
@@ -17,14 +19,19 @@ void write_particles_csv(const simulation& sim, const std::string& path);
 /// j = -1 and wall = 1..6 (x_min, x_max, y_min, y_max, z_min, z_max) for a wall contact.
 void write_contacts_csv(const simulation& sim, const std::string& path);
 
-/// Particles (ids, radii, positions, velocities) and walls; shear springs are
-/// not saved, so a reloaded state starts with fresh tangential springs.
+/// Writes the simulation's checkpoint (state file format 2): particles in the
+/// kernel's order, accelerations, the neighbour list with its shear springs
+/// and last forces, walls and counters. A run restored from it continues bit
+/// for bit as the one saved (test System.SaveAndRestoreContinuesBitForBit).
 void save_state(const simulation& sim, const std::string& path);
-struct saved_state {
-    std::vector<particle_spec> particles;
-    box_walls walls;
-};
-saved_state load_state(const std::string& path);
+
+/// Reads a state file into a simulation with this law and these settings
+/// (the ones of the saved run, for an exact continuation). Format 2 restores
+/// the checkpoint; format 1 (particles and walls only, as written before the
+/// shear springs were saved) starts with fresh shear springs and recomputes
+/// the forces, and says so on `note` if that is not null.
+std::unique_ptr<simulation> load_state(const std::string& path, const contact_law& law,
+                                       const run_settings& settings, std::ostream* note = nullptr);
 
 /// A LAMMPS data file (atom_style sphere) of the current state, for the
 /// LAMMPS comparison deck.

@@ -89,8 +89,41 @@ struct crush_event {
 
 class simulation {
 public:
+    /// The shear spring of a neighbour pair: displacement of the pair's
+    /// second member relative to its first [m].
+    struct pair_history {
+        double s[3];
+    };
+    /// A neighbour pair's contact force of the last evaluation.
+    struct pair_result {
+        double fx, fy, fz, cx, cy, cz, normal;
+        std::uint8_t in_contact;
+    };
+
+    /// Everything the next step depends on, in the kernel's internal order
+    /// (particles sorted by cell at the last neighbour-list build): a
+    /// simulation restored from it with the same law and settings continues
+    /// bit for bit as the one it was taken from. Strengths and the crush
+    /// margin are not part of it (set_crushing after restoring).
+    struct checkpoint {
+        box_walls walls;
+        std::int64_t steps = 0, builds = 0, crushed = 0;
+        double radius_scale = 1, radius_scale_at_build = 1;
+        std::vector<particle_spec> particles;  ///< current radii
+        std::vector<double> reference_radius;  ///< radius = radius_scale * reference_radius
+        std::vector<double> ax, ay, az, alx, aly, alz;  ///< damped accelerations of the last evaluation
+        std::vector<double> max_normal_force;
+        std::vector<double> x0, y0, z0;  ///< positions at the last neighbour-list build
+        std::vector<std::uint32_t> pair_first, pair_j;  ///< half neighbour list, compressed rows
+        std::vector<pair_history> history;
+        std::vector<pair_result> result;
+    };
+
     simulation(const std::vector<particle_spec>& particles, const box_walls& walls,
                const contact_law& law, const run_settings& settings);
+    /// Restores a checkpoint; rejects (invalid_configuration) an inconsistent one.
+    simulation(const checkpoint& state, const contact_law& law, const run_settings& settings);
+    checkpoint save_checkpoint() const;
 
     /// Largest timestep accepted for these particles and this law.
     double timestep_limit() const;
@@ -166,15 +199,17 @@ public:
     double box_volume() const;
 
 private:
-    struct pair_history {
-        double s[3];
-    };
-    struct pair_result {
-        double fx, fy, fz, cx, cy, cz, normal;
-        std::uint8_t in_contact;
-    };
+    struct unstarted {};
+    /// Validates and loads particles and walls; no neighbour list, no forces.
+    simulation(const std::vector<particle_spec>& particles, const box_walls& walls, const contact_law& law,
+               const run_settings& settings, unstarted);
+    /// Applies `f` to every per-particle array, so that sorting and removal
+    /// cannot forget one.
+    template <class F>
+    void for_each_particle_array(F&& f);
 
     void validate_settings() const;
+    void index_second_members();
     void build_neighbour_list();
     void compute_forces(double shear_dt);
     void gather(std::size_t i, double f[3], double t[3], double& max_normal) const;
