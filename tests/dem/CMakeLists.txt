@@ -7,7 +7,8 @@ add_executable(dem_tests
   test_system.cpp
   test_validation.cpp
   test_statistics.cpp
-  test_strength.cpp)
+  test_strength.cpp
+  test_crush_probability.cpp)
 target_link_libraries(dem_tests PRIVATE crushprob_dem_kernel crushprob_warnings GTest::gtest GTest::gtest_main)
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS dem)
 
