@@ -5,6 +5,7 @@
 #include "dem/simulation.hpp"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -27,7 +28,8 @@ inline dem::contact_law undamped_law() {
 }
 
 /// A small jammed sample: radius expansion with friction 0.5 leaves it under
-/// a mean stress of order 1 MPa (see docs/dem.md).
+/// a mean stress of order 1 MPa (see docs/dem.md); preparation is told to
+/// keep it rather than grow it again with less friction.
 inline std::unique_ptr<dem::simulation> small_jammed_sample(std::size_t particles, double width,
                                                             std::uint64_t seed = 7, int threads = 1) {
     dem::preparation_settings prep;
@@ -37,6 +39,7 @@ inline std::unique_ptr<dem::simulation> small_jammed_sample(std::size_t particle
     prep.threads = threads;
     prep.growth_steps = 10000;
     prep.settle_steps_max = 10000;
+    prep.max_prepared_stress = std::numeric_limits<double>::infinity();  // keep it jammed
     return dem::prepare_sample(prep, nullptr);
 }
 

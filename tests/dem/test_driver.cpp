@@ -45,7 +45,7 @@ TEST(Driver, TinyCrushingRunWritesTheTablesOfTheIssue) {
     const std::string out = ::testing::TempDir() + "/dem_driver_out";
     std::filesystem::remove_all(out);
     const int status = run("--particles 300 --width 0.018 --growth-steps 3000 --settle-steps 2000 --strain-max 0.01 "
-                           "--rate 0.5 --series-every 200 --crush stress:8e6 --crush-margin-diameters 1 "
+                           "--rate 0.5 --series-every 200 --crush stress:8e6 --crush-margin-diameters 1 --prep-max-stress inf "
                            "--snapshots-at-stress 1,1e12 --out " + out);
     ASSERT_EQ(status, 0);
     const auto series = read_lines(out + "/series.csv");

@@ -276,6 +276,8 @@ TEST(Preparation, PorosityAndDeterminism) {
     prep.width = 0.018;
     prep.growth_steps = 3000;
     prep.settle_steps_max = 0;
+    // Grown fast and not settled: far from equilibrium, so keep the first packing.
+    prep.max_prepared_stress = std::numeric_limits<double>::infinity();
     prep.seed = 21;
     auto a = dem::prepare_sample(prep, nullptr);
     auto b = dem::prepare_sample(prep, nullptr);
@@ -289,4 +291,25 @@ TEST(Preparation, PorosityAndDeterminism) {
     EXPECT_GE(r_min, 1e-3 * (1 - 1e-12));
     EXPECT_LE(r_max, 2e-3 * (1 + 1e-12));
     EXPECT_GT(r_max - r_min, 0.9e-3);  // 300 uniform draws span most of [1, 2] mm
+}
+
+TEST(Preparation, SmallSampleReachesThePaperPorosityAtNearZeroStress) {
+    // 500 spheres in a 24 mm box: radius expansion with friction 0.5 jams it
+    // at 6 MPa before the spheres reach full size; preparation grows it again
+    // with less friction until the packing is at near-zero stress (here at
+    // friction 0.1, docs/dem.md).
+    dem::preparation_settings prep;
+    prep.particles = 500;
+    prep.width = 0.024;
+    prep.growth_steps = 10000;
+    prep.settle_steps_max = 10000;
+    auto sim = dem::prepare_sample(prep, nullptr);
+    EXPECT_NEAR(dem::porosity(*sim), 0.448, 0.005);
+    EXPECT_LT(sim->wall_stress_axial(), prep.max_prepared_stress);
+    // Near the edge of jamming rather than a loose gas: under compression it
+    // carries 10 kPa before its porosity has left the band.
+    sim->set_wall_velocity(dem::z_min, 0.2);
+    sim->set_wall_velocity(dem::z_max, -0.2);
+    while (sim->wall_stress_axial() < 1e4 && dem::porosity(*sim) > 0.3) sim->run(100);
+    EXPECT_GT(dem::porosity(*sim), 0.448 - 0.005) << "jammed only at axial stress " << sim->wall_stress_axial();
 }

@@ -43,6 +43,7 @@ struct options {
     double timestep_factor = dem::reference_timestep_factor;
     double crush_margin_diameters = 3;
     double prep_friction = 0.5;
+    double prep_max_stress = 1e3;
     std::int64_t growth_steps = 20000, settle_steps = 40000;
     double porosity = 0.448;
     double width = 0.06;
@@ -56,6 +57,7 @@ std::unique_ptr<dem::simulation> make_sample(const options& o, const dem::contac
     prep.threads = o.threads;
     prep.timestep_factor = o.timestep_factor;
     prep.friction_during_growth = o.prep_friction;
+    prep.max_prepared_stress = o.prep_max_stress;
     prep.growth_steps = o.growth_steps;
     prep.settle_steps_max = o.settle_steps;
     prep.target_porosity = o.porosity;
@@ -288,6 +290,8 @@ int main(int argc, char** argv) {
     app.add_option("--crush-margin-diameters", o.crush_margin_diameters,
                    "only particles farther than this many mean diameters from the z walls crush and count");
     app.add_option("--prep-friction", o.prep_friction, "ball friction while the radii grow");
+    app.add_option("--prep-max-stress", o.prep_max_stress,
+                   "grow again with 0.1 less friction while the prepared axial stress exceeds this [Pa]; inf keeps the first");
     app.add_option("--growth-steps", o.growth_steps, "steps of radius expansion");
     app.add_option("--settle-steps", o.settle_steps, "at most this many settling steps after growth");
     app.add_option("--porosity", o.porosity, "target porosity of the prepared sample");

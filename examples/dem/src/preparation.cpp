@@ -43,6 +43,9 @@ void validate(const preparation_settings& s) {
     if (s.settle_steps_max < 0)
         reject("settle_steps_max", "must be non-negative", static_cast<double>(s.settle_steps_max));
     if (!(s.timestep_factor > 0)) reject("timestep_factor", "must be positive", s.timestep_factor);
+    if (!(s.max_prepared_stress > 0)) reject("max_prepared_stress", "must be positive (or infinite)", s.max_prepared_stress);
+    if (!(s.friction_step > 0) || !std::isfinite(s.friction_step))
+        reject("friction_step", "must be positive and finite", s.friction_step);
 }
 
 }  // namespace
@@ -58,8 +61,10 @@ double porosity(const simulation& sim) {
     return 1.0 - solid / sim.box_volume();
 }
 
-std::unique_ptr<simulation> prepare_sample(const preparation_settings& s, std::ostream* progress) {
-    validate(s);
+namespace {
+
+/// One radius expansion at the given ball friction.
+std::unique_ptr<simulation> grow_and_settle(const preparation_settings& s, double friction, std::ostream* progress) {
     std::mt19937_64 rng(s.seed);
     std::vector<double> radius(s.particles);
     double solid = 0;
@@ -126,7 +131,7 @@ std::unique_ptr<simulation> prepare_sample(const preparation_settings& s, std::o
     run.skin = s.skin;
     run.threads = s.threads;
     contact_law growth_law = s.law;
-    growth_law.ball_friction = s.friction_during_growth;
+    growth_law.ball_friction = friction;
     growth_law.wall_friction = 0.0;
     auto sim = std::make_unique<simulation>(specs, walls, growth_law, run);
 
@@ -154,6 +159,32 @@ std::unique_ptr<simulation> prepare_sample(const preparation_settings& s, std::o
     sim->set_contact_law(final_law);
     sim->zero_velocities();
     return sim;
+}
+
+}  // namespace
+
+std::unique_ptr<simulation> prepare_sample(const preparation_settings& s, std::ostream* progress) {
+    validate(s);
+    for (int attempt = 0;; ++attempt) {
+        double friction = s.friction_during_growth - attempt * s.friction_step;
+        if (friction < 1e-9 * s.friction_step) friction = 0;
+        auto sim = grow_and_settle(s, friction, progress);
+        const double stress = sim->wall_stress_axial();
+        if (progress)
+            *progress << "prepare: growth friction " << friction << ": porosity " << porosity(*sim)
+                      << ", coordination " << sim->coordination() << ", axial wall stress " << stress << " Pa"
+                      << std::endl;
+        if (stress <= s.max_prepared_stress) return sim;
+        if (friction == 0)
+            reject("target_porosity",
+                   "is not reached below max_prepared_stress = " + std::to_string(s.max_prepared_stress) +
+                       " Pa even by frictionless growth (axial stress " + std::to_string(stress) +
+                       " Pa; a box this small is dominated by its walls: more particles, or an infinite "
+                       "max_prepared_stress to keep the jammed packing)",
+                   s.target_porosity);
+        // Jammed before full size: with less friction the packing densifies
+        // further before it jams (a small, wall-dominated box needs this).
+    }
 }
 
 }  // namespace crushprob::dem

@@ -30,6 +30,13 @@ struct preparation_settings {
     double target_porosity = 0.448;
     double initial_radius_fraction = 0.6;  ///< radii at placement, as a fraction of the final ones
     double friction_during_growth = 0.5;   ///< ball friction while growing (walls stay frictionless)
+    /// Near-zero stress, as the issue asks: a packing left above this axial
+    /// wall stress [Pa] jammed before its spheres reached full size, and is
+    /// grown again from the same placement with friction_during_growth
+    /// lowered by friction_step, down to 0. Infinity keeps the first packing
+    /// (the tests' ready-loaded samples).
+    double max_prepared_stress = 1e3;
+    double friction_step = 0.1;
     std::int64_t growth_steps = 20000;
     std::int64_t settle_steps_max = 40000;
     double settle_unbalanced_ratio = 1e-2;  ///< stop settling below this unbalanced-force ratio
@@ -39,8 +46,9 @@ struct preparation_settings {
     contact_law law;  ///< the law of the simulation once prepared
 };
 
-/// Draws radii and positions, grows and settles. Progress (if `progress` is
-/// not null) is a line every few seconds.
+/// Draws radii and positions, grows and settles (again with less friction
+/// while the result is above max_prepared_stress). Progress (if `progress`
+/// is not null) is a line every few seconds and one per packing grown.
 std::unique_ptr<simulation> prepare_sample(const preparation_settings& settings, std::ostream* progress);
 
 /// Solid volume fraction complement: 1 - sum of sphere volumes / box volume.
