@@ -17,6 +17,9 @@ if(NOT TARGET crushprob_dem_kernel)
   if(OpenMP_CXX_FOUND)
     target_link_libraries(crushprob_dem_kernel PUBLIC OpenMP::OpenMP_CXX)
   endif()
+  # sqrt inline without the errno branch (the kernel never reads errno; the
+  # results are the same bits): -2 % instructions per step (docs/dem.md).
+  target_compile_options(crushprob_dem_kernel PRIVATE -fno-math-errno)
   # The force loop is the hot path: use the host's vector units only when
   # asked, so binaries stay portable by default.
   option(CRUSHPROB_DEM_NATIVE "Compile the DEM kernel with -march=native" OFF)

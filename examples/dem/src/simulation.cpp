@@ -95,9 +95,15 @@ void keep_only(std::vector<T>& data, const std::vector<std::uint8_t>& keep) {
     data.resize(out);
 }
 
-// Branch-free: the sign of a velocity component is unpredictable, and six
-// mispredicted branches per particle per step showed in the profile.
-double sign(double v) { return static_cast<double>((v > 0) - (v < 0)); }
+// The local damping term alpha |F| sign(v), branch-free (the sign of a
+// velocity component is unpredictable, and six mispredicted branches per
+// particle per step showed in the profile): copysign and a mask, fewer
+// instructions than converting (v > 0) - (v < 0) to a double; the same value
+// for every v except NaN, which stops the run anyway.
+double damping_term(double alpha, double force, double v) {
+    const double term = std::copysign(alpha * std::fabs(force), v);
+    return v != 0 ? term : 0.0;
+}
 
 }  // namespace
 
@@ -318,7 +324,9 @@ void simulation::set_crushing(const std::vector<double>& strength_by_id, double 
         strength_[i] = s;
     }
     crush_margin_ = margin;
-    crushing_enabled_ = true;
+    // All strengths infinite (no crushing, the statistics' margin only): skip
+    // the per-step scan.
+    crushing_enabled_ = std::any_of(strength_.begin(), strength_.end(), [](double v) { return std::isfinite(v); });
 }
 
 std::vector<crush_event> simulation::take_crush_events() {
@@ -596,8 +604,8 @@ void simulation::compute_forces(double shear_dt) {
                 const double v[3] = {vx[i], vy[i], vz[i]};
                 const double w[3] = {wx[i], wy[i], wz[i]};
                 for (int a = 0; a < 3; ++a) {
-                    f[a] -= alpha * std::fabs(f[a]) * sign(v[a]);
-                    t[a] -= alpha * std::fabs(t[a]) * sign(w[a]);
+                    f[a] -= damping_term(alpha, f[a], v[a]);
+                    t[a] -= damping_term(alpha, t[a], w[a]);
                 }
             }
             ax_[i] = f[0] * inv_mass_[i], ay_[i] = f[1] * inv_mass_[i], az_[i] = f[2] * inv_mass_[i];
