@@ -271,11 +271,7 @@ TEST(System, ParticlesReachingTheirStrengthInTheZoneAreRemovedAtOnce) {
 }
 
 TEST(Preparation, PorosityAndDeterminism) {
-    dem::preparation_settings prep;
-    prep.particles = 300;
-    prep.width = 0.018;
-    prep.growth_steps = 3000;
-    prep.settle_steps_max = 0;
+    dem::preparation_settings prep = dem_test::small_preparation(300, 0.018, 3000, 0);
     // Grown fast and not settled: far from equilibrium, so keep the first packing.
     prep.max_prepared_stress = std::numeric_limits<double>::infinity();
     prep.seed = 21;
@@ -298,11 +294,7 @@ TEST(Preparation, SmallSampleReachesThePaperPorosityAtNearZeroStress) {
     // at 6 MPa before the spheres reach full size; preparation grows it again
     // with less friction until the packing is at near-zero stress (here at
     // friction 0.1, docs/dem.md).
-    dem::preparation_settings prep;
-    prep.particles = 500;
-    prep.width = 0.024;
-    prep.growth_steps = 10000;
-    prep.settle_steps_max = 10000;
+    const dem::preparation_settings prep = dem_test::small_preparation(500, 0.024, 10000, 10000);
     auto sim = dem::prepare_sample(prep, nullptr);
     EXPECT_NEAR(dem::porosity(*sim), 0.448, 0.005);
     EXPECT_LT(sim->wall_stress_axial(), prep.max_prepared_stress);
