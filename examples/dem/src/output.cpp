@@ -140,7 +140,7 @@ std::unique_ptr<simulation> load_state(const std::string& path, const contact_la
         for (particle_spec& p : particles) read.raw(p);
         if (note)
             *note << "note: " << path << " is a format-1 state file (no shear springs): the run starts with fresh "
-                  << "tangential springs; save it again for an exact continuation\n";
+                  << "tangential springs; write it again (--prepared / --save-final) for an exact continuation\n";
         return std::make_unique<simulation>(particles, walls, law, settings);
     }
     if (!in || !std::equal(magic, magic + sizeof magic, state_magic_v2))
