@@ -158,6 +158,16 @@ simulation::simulation(const checkpoint& state, const contact_law& law, const ru
                            std::to_string(n) + " particles)",
                        std::to_string(state.pair_j[p]));
     }
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::string name = "checkpoint particle " + std::to_string(id_[i]);
+        require_positive(name + " reference radius", state.reference_radius[i]);
+        for (const auto* v : {&state.x0, &state.y0, &state.z0}) require_finite(name + " build position", (*v)[i]);
+        require_non_negative(name + " max normal force", state.max_normal_force[i]);
+    }
+    for (std::size_t p = 0; p < pairs; ++p)
+        for (double v : state.history[p].s) require_finite("checkpoint shear spring of pair " + std::to_string(p), v);
+    require_positive("checkpoint radius_scale", state.radius_scale);
+    require_positive("checkpoint radius_scale_at_build", state.radius_scale_at_build);
     reference_radius_ = state.reference_radius;
     max_reference_radius_ = *std::max_element(reference_radius_.begin(), reference_radius_.end());
     set_radius_scale(state.radius_scale);
