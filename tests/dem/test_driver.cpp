@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -79,4 +80,28 @@ TEST(Driver, BadOptionsFailBeforeAnyStepNamingTheParameter) {
     EXPECT_NE(read_lines(err).at(0).find("'explode'"), std::string::npos);
     EXPECT_NE(run("--particles 300 --width 0.018 --timestep-factor 0.5 --out " + ::testing::TempDir()), 0);
     EXPECT_NE(read_lines(err).at(0).find("timestep"), std::string::npos);
+}
+
+TEST(Driver, RunFromAStateFileEqualsTheRunThatWroteIt) {
+    // The first run prepares the sample and writes it (--prepared), then
+    // compresses; the second loads the file and compresses: the same series,
+    // crushes and final state to the bit.
+    const std::string dir = ::testing::TempDir() + "/dem_driver_state";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string common = "--particles 300 --width 0.018 --growth-steps 3000 --settle-steps 2000 "
+                               "--strain-max 0.004 --rate 0.5 --series-every 100 --crush stress:8e6 "
+                               "--crush-margin-diameters 1 --prep-max-stress inf --prepared " + dir + "/sample.state";
+    ASSERT_EQ(run(common + " --out " + dir + "/a --save-final " + dir + "/a.state"), 0);
+    ASSERT_EQ(run(common + " --out " + dir + "/b --save-final " + dir + "/b.state"), 0);
+    const auto series = read_lines(dir + "/a/series.csv");
+    ASSERT_GT(series.size(), 10u);
+    EXPECT_EQ(series, read_lines(dir + "/b/series.csv"));
+    EXPECT_EQ(read_lines(dir + "/a/crushes.csv"), read_lines(dir + "/b/crushes.csv"));
+    std::ifstream a(dir + "/a.state", std::ios::binary), b(dir + "/b.state", std::ios::binary);
+    const std::string bytes_a((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+    const std::string bytes_b((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes_a.size(), 1000u);
+    EXPECT_TRUE(bytes_a == bytes_b) << "final states differ";
+    std::filesystem::remove_all(dir);
 }
