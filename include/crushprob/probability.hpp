@@ -27,9 +27,13 @@
 #include <crushprob/strength/dependence.hpp>
 #include <crushprob/core/working_precision.hpp>
 #include <crushprob/strength/power_law.hpp>
+#include <crushprob/strength/uniform.hpp>
+#include <crushprob/strength/weibull.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
 
+#include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/special_functions/gamma.hpp>
+#include <boost/math/special_functions/log1p.hpp>
 #include <boost/math/tools/roots.hpp>
 
 #include <Eigen/Core>
@@ -89,6 +93,10 @@ struct log_integral {
     /// of ln value (ε|ln P| relative: 3e-14 at P = 1e-65).
     Real value = 0;
     Real rel_error = 0;
+    /// The relative error rounding alone leaves: ε times the size of the largest
+    /// log-space terms the integrand was formed from (not covered by rel_error,
+    /// which measures the quadrature).
+    Real rounding = 0;
     std::size_t evaluations = 0;
     bool within_domain = true;
 };
@@ -100,15 +108,6 @@ Real scaled_value(const Real& shift, const Real& sum) {
     using std::exp;
     const Real scale = exp(shift);
     return scale >= safe_log_threshold<Real>() && (boost::math::isfinite)(scale) ? Real(scale * sum) : Real(0);
-}
-
-/// erfc in the fastest accurate form for the type: the C library's for the
-/// built-in floating types (a few ulps, a fraction of Boost's cost), Boost's otherwise.
-inline double fast_erfc(double x) { return std::erfc(x); }
-inline long double fast_erfc(long double x) { return std::erfc(x); }
-template <class Real>
-Real fast_erfc(const Real& x) {
-    return boost::math::erfc(x);
 }
 
 /// ln and √ for any real type in member initialisers, where no using-declaration can go.
@@ -187,6 +186,23 @@ struct bound_force {
     Real log_survival(const Real& x) const { return force_log_survival(model, x, index); }
     Real break_point() const { return force_break_point(model, index); }
     Real domain_lower() const { return model.domain_lower(); }
+    /// e^{ln S(x) − shift}, for integrands scaled by e^{shift}; `inverse_scale` is
+    /// e^{−shift} where that is a normal number, else 0 (models that can form S
+    /// without its logarithm use it).
+    Real scaled_survival(const Real& x, const Real& shift, const Real& inverse_scale) const {
+        using std::exp;
+        (void)inverse_scale;
+        const Real v = log_survival(x);
+        return v == -std::numeric_limits<Real>::infinity() ? Real(0) : Real(exp(v - shift));
+    }
+    /// The size of the largest terms that ln g(x) is summed from: its rounding,
+    /// about ε times that, is the floor of the integrand's relative accuracy
+    /// (ln g itself where the model's terms are not known).
+    Real log_term_magnitude(const Real& x) const {
+        using std::abs;
+        const Real v = log_pdf(x);
+        return (boost::math::isfinite)(v) ? Real(abs(v)) : Real(0);
+    }
 };
 
 template <class Force, class Real, class = void>
@@ -230,67 +246,82 @@ struct force_at<power_exponential_force<Real>, Real> : bound_force<power_exponen
         if (order > 0 && z > 0 && model.b() > 0) return model.log_pdf(xc) - log_c + log_upper_gamma_ratio_integer(order, z);
         return model.log_survival(x);
     }
+    /// b ln(x + a), cx and d: each carries its rounding into ln g (|d| reaches 1e4).
+    Real log_term_magnitude(const Real& x) const {
+        using std::abs;
+        using std::log;
+        const Real xc = x > 0 && (boost::math::isfinite)(x) ? x : Real(0);
+        const Real power = xc + model.a() > 0 ? Real(model.b() * abs(log(xc + model.a()))) : Real(0);
+        return power + model.c() * xc + abs(model.d());
+    }
 };
 
-/// Eq. 11 at one radius index, as printed: the constants of both regimes once,
-/// and below the break the survival as G·(erfc(z) − erfc(z_b)) + T with T the
-/// exponential regime's mass. T bounds the survival from below, so the erfc
-/// difference, whose absolute error is a few ε, costs S only ~G/T·ε relative,
-/// and one erfc replaces the log-space erfc difference. The normalised model
-/// and parameter sets without that floor (A2 = 0) go to the model itself.
+/// Eq. 2: ln α and βx.
+template <class Real>
+struct force_at<exponential_tail_force<Real>, Real> : bound_force<exponential_tail_force<Real>, Real> {
+    using bound_force<exponential_tail_force<Real>, Real>::bound_force;
+    using bound_force<exponential_tail_force<Real>, Real>::model;
+    Real log_term_magnitude(const Real& x) const {
+        using std::abs;
+        using std::log;
+        const Real xc = (boost::math::isfinite)(x) ? x : Real(0);
+        return abs(log(model.alpha())) + model.beta() * abs(xc);
+    }
+};
+
+/// Eq. 11 at one radius index: the model's own evaluators in u
+/// (detail::two_regime_terms, whose constants the model formed once), without
+/// its argument checks, with the offset I sin θ of u and, for the normalised
+/// model, ln S(0 | I) formed once per radius index.
 template <class Real>
 struct force_at<two_regime_force<Real>, Real> : bound_force<two_regime_force<Real>, Real> {
     using bound_force<two_regime_force<Real>, Real>::model;
     using bound_force<two_regime_force<Real>, Real>::index;
-    bool fast;
-    Real cos_t = 1, sin_t = 0, u0 = 0, log_gauss = 0, log_a2 = 0, log_tail = 0, gauss_weight = 0, erfc_break = 0,
-         tail_mass = 0, f_break = -1;
+    const two_regime_terms<Real>& terms;
+    Real u0 = 0, log_norm = 0, norm = 1;
 
     force_at(const two_regime_force<Real>& m, const Real& radius_index)
-        : bound_force<two_regime_force<Real>, Real>(m, radius_index) {
-        using std::cos;
-        using std::exp;
-        using std::log;
-        using std::sin;
-        const Real theta = m.theta_deg() * boost::math::constants::pi<Real>() / 180;
-        cos_t = cos(theta);
-        sin_t = sin(theta);
+        : bound_force<two_regime_force<Real>, Real>(m, radius_index), terms(m.terms()) {
         rebind(radius_index);
-        fast = !m.is_normalised() && m.A1() > 0 && m.A2() > 0;
-        if (!fast) return;
-        log_gauss = log(m.A1() / (m.sigma() * boost::math::constants::root_two_pi<Real>()));
-        log_a2 = log(m.A2());
-        log_tail = log(m.A2() / (-m.B2() * cos_t));
-        gauss_weight = m.A1() / (2 * cos_t);
-        erfc_break = fast_erfc(Real((m.u_break() - m.mu()) / (m.sigma() * boost::math::constants::root_two<Real>())));
-        tail_mass = exp(log_tail + m.B2() * m.u_break());
-        fast = tail_mass >= safe_log_threshold<Real>();
     }
-    /// Moves to another radius index: only the offset of u and the break move.
+    /// Moves to another radius index: only the offset of u (and the norm) move.
     void rebind(const Real& radius_index) {
         index = radius_index;
-        u0 = radius_index * sin_t;
-        f_break = model.break_point(radius_index);
+        u0 = radius_index * terms.sin_theta;
+        if (model.is_normalised()) {
+            using std::exp;
+            log_norm = terms.log_survival(u0);
+            norm = exp(-log_norm);
+        }
     }
     Real log_pdf(const Real& x) const {
-        if (!fast) return model.log_pdf(x, index);
         if (x < 0) return -std::numeric_limits<Real>::infinity();
-        const Real u = x * cos_t + u0;
-        if (u <= model.u_break()) {
-            const Real z = (u - model.mu()) / model.sigma();
-            return log_gauss - z * z / 2;
-        }
-        return log_a2 + model.B2() * u;
+        return terms.log_pdf(Real(x * terms.cos_theta + u0)) - log_norm;
     }
     Real log_survival(const Real& x) const {
-        using std::log;
-        if (!fast) return model.log_survival(x, index);
-        const Real u = (x > 0 ? x : Real(0)) * cos_t + u0;
-        if (u >= model.u_break()) return log_tail + model.B2() * u;
-        const Real z = (u - model.mu()) / (model.sigma() * boost::math::constants::root_two<Real>());
-        return log(gauss_weight * (fast_erfc(z) - erfc_break) + tail_mass);
+        return terms.log_survival(Real((x > 0 ? x : Real(0)) * terms.cos_theta + u0)) - log_norm;
     }
-    Real break_point() const { return f_break; }
+    /// Below the break, G (erfc(z) − erfc(z_b)) + T itself: no logarithm to take
+    /// and exponentiate again.
+    Real scaled_survival(const Real& x, const Real& shift, const Real& inverse_scale) const {
+        using std::exp;
+        const Real u = (x > 0 ? x : Real(0)) * terms.cos_theta + u0;
+        if (u < terms.u_break && terms.one_erfc && inverse_scale > 0)
+            return (terms.gauss_weight * (fast_erfc(Real((u - terms.mu) * terms.inverse_width)) - terms.erfc_break) +
+                    terms.tail_mass) * norm * inverse_scale;
+        const Real v = terms.log_survival(u) - log_norm;
+        return v == -std::numeric_limits<Real>::infinity() ? Real(0) : Real(exp(v - shift));
+    }
+    Real log_term_magnitude(const Real& x) const {
+        using std::abs;
+        const Real u = (boost::math::isfinite)(x) ? Real(x * terms.cos_theta + u0) : u0;
+        auto size = [](const Real& v) { return (boost::math::isfinite)(v) ? Real(abs(v)) : Real(0); };
+        if (u <= terms.u_break) {
+            const Real z = (u - terms.mu) / terms.sigma;
+            return size(terms.log_gauss) + size(Real(z * z / 2)) + size(log_norm);
+        }
+        return size(terms.log_a2) + size(Real(terms.B2 * u)) + size(log_norm);
+    }
 };
 
 /// The strength at one radius: support, mass and cdf, with the radius passed only
@@ -316,6 +347,90 @@ struct strength_at {
         if constexpr (Strength::dependence == strength_dependence::conditional_on_radius) return model.cdf(phi, radius);
         else return model.cdf(phi);
     }
+    /// ln H(Φ), for the log-space strength integral (where H underflows, models
+    /// that can give it exactly specialise this).
+    Real log_cdf(const Real& phi) const {
+        using std::log;
+        return log(cdf(phi));
+    }
+    /// ln H(x F̄): models whose cdf is a function of ln Φ take x and F̄ apart (for a
+    /// subnormal F̄ the product keeps a few bits only).
+    Real log_cdf_of(const Real& x, const Real& mean_force) const { return log_cdf(Real(x * mean_force)); }
+    Real cdf_of(const Real& x, const Real& mean_force) const { return cdf(Real(x * mean_force)); }
+};
+
+/// ln(1 − e^{−(Φ/λ)^m}) without forming (Φ/λ)^m where it underflows (a Weibull
+/// scale of 1e300 N puts it at 1e-900): m ln(Φ/λ), minus p/2 to first order.
+template <class Real>
+Real weibull_log_cdf_of_log_ratio(const Real& shape, const Real& log_ratio) {
+    using std::exp;
+    using std::log;
+    const Real log_p = shape * log_ratio;
+    if (log_p < -40) return log_p - exp(log_p) / 2;
+    return log(Real(-boost::math::expm1(Real(-exp(log_p)))));
+}
+template <class Real>
+Real weibull_log_cdf(const Real& shape, const Real& scale, const Real& phi) {
+    using std::log;
+    if (!(phi > 0)) return -std::numeric_limits<Real>::infinity();
+    if (!(boost::math::isfinite)(phi)) return Real(0);
+    const Real ratio = phi / scale;
+    const bool normal = ratio >= safe_log_threshold<Real>() && (boost::math::isfinite)(ratio);
+    return weibull_log_cdf_of_log_ratio(shape, normal ? Real(log(ratio)) : Real(log(phi) - log(scale)));
+}
+/// The same at Φ = x F̄, with ln x + ln F̄ where the product is not a normal number.
+template <class Real>
+Real weibull_log_cdf_of(const Real& shape, const Real& scale, const Real& x, const Real& mean_force) {
+    using std::log;
+    const Real phi = x * mean_force;
+    if (phi >= safe_log_threshold<Real>() || !(x > 0) || !(boost::math::isfinite)(phi))
+        return weibull_log_cdf(shape, scale, phi);
+    return weibull_log_cdf_of_log_ratio(shape, Real(log(x) + log(mean_force) - log(scale)));
+}
+
+/// The plain Weibull: its cdf as the model gives it, and its logarithm exactly.
+template <class Real>
+struct strength_at<weibull_strength<Real>, Real> {
+    using W = working_precision_t<Real>;
+    const weibull_strength<Real>& model;
+    Real radius;
+    strength_at(const weibull_strength<Real>& m, const Real& r) : model(m), radius(r) {}
+    Real lower() const { return Real(0); }
+    Real upper() const { return std::numeric_limits<Real>::infinity(); }
+    Real mass() const { return Real(1); }
+    Real cdf(const Real& phi) const { return model.cdf(phi); }
+    Real log_cdf(const Real& phi) const {
+        return Real(weibull_log_cdf(W(model.shape()), W(model.scale()), W(phi)));
+    }
+    Real log_cdf_of(const Real& x, const Real& mean_force) const {
+        return Real(weibull_log_cdf_of(W(model.shape()), W(model.scale()), W(x), W(mean_force)));
+    }
+    /// H(x F̄) with the product formed in the working precision, as the model forms
+    /// the rest (for a subnormal F̄ the product in double keeps a few bits only).
+    Real cdf_of(const Real& x, const Real& mean_force) const {
+        return Real(weibull_cdf(W(model.shape()), W(model.scale()), W(W(x) * W(mean_force))));
+    }
+};
+
+/// Uniform strengths: ln((Φ − lo)/(hi − lo)) as a difference of logarithms
+/// (on [0, DBL_MAX] the quotient is subnormal).
+template <class Real>
+struct strength_at<uniform_strength<Real>, Real> {
+    const uniform_strength<Real>& model;
+    Real radius;
+    strength_at(const uniform_strength<Real>& m, const Real& r) : model(m), radius(r) {}
+    Real lower() const { return model.lower(); }
+    Real upper() const { return model.upper(); }
+    Real mass() const { return Real(1); }
+    Real cdf(const Real& phi) const { return model.cdf(phi); }
+    Real log_cdf(const Real& phi) const {
+        using std::log;
+        if (!(phi > model.lower())) return -std::numeric_limits<Real>::infinity();
+        if (!(phi < model.upper())) return Real(0);
+        return log(Real(phi - model.lower())) - log(Real(model.upper() - model.lower()));
+    }
+    Real log_cdf_of(const Real& x, const Real& mean_force) const { return log_cdf(Real(x * mean_force)); }
+    Real cdf_of(const Real& x, const Real& mean_force) const { return cdf(Real(x * mean_force)); }
 };
 
 /// Eq. 3 and every power law: k ∫_lo^Φ t^a dt; for a = −1/2 (Eq. 3) the
@@ -338,6 +453,12 @@ struct strength_at<power_law_strength<Real>, Real> {
         if (root) return 2 * model.k() * (phi - lo) / (sqrt(phi) + root_lo);
         return model.cdf(phi);
     }
+    Real log_cdf(const Real& phi) const {
+        using std::log;
+        return log(cdf(phi));
+    }
+    Real log_cdf_of(const Real& x, const Real& mean_force) const { return log_cdf(Real(x * mean_force)); }
+    Real cdf_of(const Real& x, const Real& mean_force) const { return cdf(Real(x * mean_force)); }
 };
 
 /// The size-scaled Weibull: its scale at this radius once (the model recomputes
@@ -365,6 +486,11 @@ struct strength_at<weibull_characteristic_stress_strength<Real>, Real> {
         }
         return -boost::math::expm1(-power);
     }
+    Real log_cdf(const Real& phi) const { return weibull_log_cdf(shape, scale, phi); }
+    Real log_cdf_of(const Real& x, const Real& mean_force) const {
+        return weibull_log_cdf_of(shape, scale, x, mean_force);
+    }
+    Real cdf_of(const Real& x, const Real& mean_force) const { return cdf(Real(x * mean_force)); }
 
 private:
     static int small_integer(const Real& m) {
@@ -446,6 +572,67 @@ Real integrand_scale(const ForceAt& g, const Real& x_lo, const Real& x_hi, std::
     }
 }
 
+/// The relative rounding error of an integral whose integrand is e^{ln g − shift}
+/// with ln g summed from terms of size `magnitude`: each node's value is off by
+/// ε(magnitude + |shift|) relative, a few ε more from H and the sum.
+template <class Real>
+Real integrand_rounding(const Real& magnitude, const Real& shift) {
+    using std::abs;
+    const Real s = (boost::math::isfinite)(shift) ? Real(abs(shift)) : Real(0);
+    return 2 * boost::math::tools::epsilon<Real>() * (8 + magnitude + s);
+}
+
+/// Below this fraction of its scale S(x_lo) a by-parts integral is redone in log
+/// space: within ~1e60 of underflow (double: 1e-246) the values at the nodes may
+/// be subnormal or zero.
+template <class Real>
+Real deep_integral_threshold() {
+    using std::exp;
+    using std::log;
+    static const Real threshold = exp(Real(0.8) * log(boost::math::tools::min_value<Real>()));
+    return threshold;
+}
+
+/// The largest ln g(x) + ln H(xF̄) over points spreading from x_lo by steps
+/// growing 1.5 times from the force's decay length, until the force's survival
+/// beyond is 60 e-folds below it or x_hi is reached: the scale of the log-space
+/// integrand, which only has to be within a few hundred e-folds of its peak.
+template <class ForceAt, class StrengthAt, class LogG, class Real>
+Real log_space_scale(const ForceAt& g, const StrengthAt& h, LogG& log_g, const Real& x_lo, const Real& x_hi,
+                     const Real& f_break, const Real& mean_force, std::size_t& evaluations) {
+    const Real inf = std::numeric_limits<Real>::infinity();
+    Real best = -inf;
+    auto visit = [&](const Real& x) {
+        const Real v = log_g(x) + h.log_cdf_of(x, mean_force);
+        if (v > best) best = v;
+    };
+    if (x_hi < inf) visit(x_hi);
+    if (f_break < x_hi) visit(f_break);
+    using std::abs;
+    Real step = decay_length(log_g, x_lo, x_hi, Real(x_hi < inf ? Real((x_hi - x_lo) / 64) : Real(1 + x_lo)));
+    // Steps that move x at all (a decay length below an ulp of x_lo would not).
+    const Real least = 64 * boost::math::tools::epsilon<Real>() * abs(x_lo);
+    if (step < least) step = least;
+    Real x = x_lo;
+    for (int k = 0; k < 200 && x < x_hi; ++k) {
+        x += step;
+        step *= Real(1.5);
+        if (!(x < x_hi)) break;
+        visit(x);
+        if (best > -inf) {
+            Real beyond;
+            if constexpr (ForceAt::cheap_survival) {
+                ++evaluations;
+                beyond = g.log_survival(x);
+            } else {
+                beyond = log_g(x) + log_of(step);
+            }
+            if (beyond < best - 60) break;
+        }
+    }
+    return best;
+}
+
 /// ∫ h(Φ) S(Φ/F̄ | I) dΦ, integrated by parts into ∫ g(x | I) H(x F̄) dx over
 /// x ∈ [Φ_lo/F̄, Φ_hi/F̄] plus mass·S(Φ_hi/F̄ | I): the pdf g and the strength cdf H
 /// are cheaper than the survival and the quantile the direct form needs, and H
@@ -454,7 +641,7 @@ Real integrand_scale(const ForceAt& g, const Real& x_lo, const Real& x_hi, std::
 /// where P underflows. Kinks (the force's regime break) split the range; pieces
 /// are graded from their left end by the force's decay length, and the range is
 /// cut where mass·(S(x) − S(x_hi)), which bounds the rest, is negligible.
-template <unsigned N, class Real, class ForceAt, class StrengthAt>
+template <unsigned N, bool LogSpace = false, class Real, class ForceAt, class StrengthAt>
 log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h, const Real& mean_force,
                                           const Real& tolerance) {
     using std::exp;
@@ -464,35 +651,59 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
     const Real x_lo = h.lower() / mean_force;
     const Real x_hi = h.upper() / mean_force;
     const Real mass = h.mass();
+    const Real log_mass = log(mass);
     out.within_domain = x_lo >= g.domain_lower();
     std::size_t evaluations = 0;
-    const Real shift = integrand_scale(g, x_lo, x_hi, evaluations);
+    constexpr bool direct = has_direct_pdf<ForceAt, Real>::value && !LogSpace;
+    auto log_g = [&](const Real& x) { ++evaluations; return g.log_pdf(x); };
+    Real f_break = g.break_point();
+    if (!(f_break > x_lo && f_break < x_hi)) f_break = x_hi;
+    Real shift;
+    if constexpr (LogSpace) {
+        shift = log_space_scale(g, h, log_g, x_lo, x_hi, f_break, mean_force, evaluations) - log_mass;
+        // The end term S(x_hi) may dominate the sum: scale by it when it is larger.
+        if constexpr (ForceAt::cheap_survival) {
+            if (x_hi < inf && shift > -inf) {
+                ++evaluations;
+                const Real log_tail = g.log_survival(x_hi);
+                if (log_tail > shift) shift = log_tail;
+            }
+        }
+    } else {
+        shift = integrand_scale(g, x_lo, x_hi, evaluations);
+    }
     if (shift == -inf) {
         out.evaluations = evaluations;
         return out;
     }
-    constexpr bool direct = has_direct_pdf<ForceAt, Real>::value;
     const Real inverse_scale = direct ? Real(exp(-shift)) : Real(0);
     auto f = [&](const Real& x) {
         ++evaluations;
-        const Real cdf = h.cdf(Real(x * mean_force)) / mass;
-        if constexpr (direct) {
-            return g.pdf(x) * inverse_scale * cdf;
+        if constexpr (LogSpace) {
+            const Real v = g.log_pdf(x) + h.log_cdf_of(x, mean_force) - log_mass;
+            return v == -inf ? Real(0) : Real(exp(v - shift));
         } else {
-            const Real log_g = g.log_pdf(x);
-            if (log_g == -inf) return Real(0);
-            return exp(log_g - shift) * cdf;
+            const Real cdf = h.cdf_of(x, mean_force) / mass;
+            if constexpr (direct) {
+                return g.pdf(x) * inverse_scale * cdf;
+            } else {
+                const Real log_value = g.log_pdf(x);
+                if (log_value == -inf) return Real(0);
+                return exp(log_value - shift) * cdf;
+            }
         }
     };
     // The end term mass·S(x_hi), scaled like the integrand: closed form, or for a
     // user pdf a quadrature whose error joins the total.
     Real tail = 0, tail_error = 0;
     if (x_hi < inf) {
-        if constexpr (direct) {
+        if constexpr (has_direct_pdf<ForceAt, Real>::value) {
             const auto t = g.tail(x_hi, Real(tolerance / 4));
-            tail = t.value * inverse_scale;
-            tail_error = t.abs_error * inverse_scale;
             evaluations += t.evaluations;
+            if (t.value > 0) {
+                tail = LogSpace ? Real(exp(log(t.value) - shift)) : Real(t.value * inverse_scale);
+                tail_error = tail * (t.abs_error / t.value);
+            }
         } else {
             tail = exp(g.log_survival(x_hi) - shift);
             ++evaluations;
@@ -505,16 +716,19 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
         return rest > 0 ? rest : Real(0);
     };
     panel_set<Real, N> panels;
-    Real cuts[3] = {x_lo, x_hi, x_hi};
-    const Real f_break = g.break_point();
-    if (f_break > x_lo && f_break < x_hi) cuts[1] = f_break;
-    Real truncation = 0;
+    const Real cuts[3] = {x_lo, f_break, x_hi};
+    Real truncation = 0, magnitude = 0;
     for (int k = 0; k < 2; ++k) {
         const Real a = cuts[k], b = cuts[k + 1];
         if (!(b > a)) continue;
-        auto log_g = [&](const Real& x) { ++evaluations; return g.log_pdf(x); };
-        const Real span = b < inf ? Real(b - a) : Real(1 + a);
+        // Where g does not decay from a (it rises to a peak further on), panels from
+        // the scale of one, not the whole span (Φ_hi/F̄ may be 1e306).
+        const Real span = b - a < 1 + a ? Real(b - a) : Real(1 + a);
         const Real first = Real(N == 15 ? 4 : 8) * decay_length(log_g, a, b, span);
+        if (k == 0) {
+            const Real end = first < span ? Real(a + first) : Real(a + span);
+            magnitude = std::max(g.log_term_magnitude(a), g.log_term_magnitude(end));
+        }
         const Real bound = add_graded(panels, f, a, b, first, tail, tolerance, remainder);
         if (bound >= 0) {
             truncation = bound;
@@ -524,10 +738,26 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
     panels.refine(f, tolerance, tail, Real(truncation + tail_error));
     const Real sum = panels.value() + tail;
     out.evaluations = evaluations;
+    if constexpr (LogSpace) {
+        // The sampled scale missed the peak by hundreds of e-folds: no result.
+        if (!(boost::math::isfinite)(sum)) return out;
+    } else {
+        // Far below the scale S(x_lo) (only the weakest grains can crush, and H(xF̄)
+        // is tiny or zero at every node): again with ln H, scaled by the integrand's
+        // own largest value; kept where it found more than the plain sum.
+        if (!(sum >= deep_integral_threshold<Real>())) {
+            auto again = strength_integral_with<N, true>(g, h, mean_force, tolerance);
+            again.evaluations += evaluations;
+            const Real plain = sum > 0 ? Real(shift + log_mass + log(sum)) : -inf;
+            if (again.log_value > -inf && !(again.log_value < plain)) return again;
+            out.evaluations = again.evaluations;
+        }
+    }
     if (!(sum > 0)) return out;
-    out.log_value = shift + log(mass) + log(sum);
+    out.log_value = shift + log_mass + log(sum);
     out.value = scaled_value(shift, Real(mass * sum));
     out.rel_error = (panels.error() + truncation + tail_error) / sum;
+    out.rounding = integrand_rounding(magnitude, shift);
     return out;
 }
 
@@ -637,7 +867,8 @@ void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Stren
 /// Fills the result from P, ln P and the estimated relative error.
 /// Fills the result from P (0: take e^{ln P}), ln P and the estimated relative error.
 template <class Real>
-void finish(probability_result<Real>& result, const Real& value, const Real& log_value, const Real& rel_error) {
+void finish(probability_result<Real>& result, const Real& value, const Real& log_value, const Real& rel_error,
+            const Real& rounding_error = Real(0)) {
     using std::abs;
     using std::exp;
     result.log_value = log_value;
@@ -648,7 +879,11 @@ void finish(probability_result<Real>& result, const Real& value, const Real& log
     // against 50 digits (tests/unit/test_fast_paths.cpp) up to ~40ε(1 + |ln P|).
     const Real size = (boost::math::isfinite)(log_value) ? Real(abs(log_value)) : Real(0);
     const Real rounding = 64 * boost::math::tools::epsilon<Real>() * (1 + size);
-    result.rel_error = rel_error > rounding ? rel_error : rounding;
+    // The quadrature's estimate, |K − G|, is the error of the embedded Gauss rule
+    // and far above that of the Kronrod result it returns once converged: the
+    // larger of it and the rounding bounds, not their sum, is what is reported.
+    const Real estimate = std::max(rel_error, rounding_error);
+    result.rel_error = estimate > rounding ? estimate : rounding;
     result.abs_error = result.rel_error * result.value;
     result.valid = result.within_domain && !(result.value > 1);
 }
@@ -671,19 +906,26 @@ void require_mean_force(const Real& mean_force) {
 /// the larger end value (the integrands here peak at an end: a survival falling
 /// with size, or rising), each piece graded from its left end by the
 /// integrand's decay length.
-template <unsigned N, class Real, class LogF>
-log_integral<Real> integrate_over_index_with(LogF&& log_f, const index_cuts<Real>& cuts, const Real& tolerance) {
+template <unsigned N, class Real, class LogF, class ScaledF>
+log_integral<Real> integrate_over_index_with(LogF&& log_f, ScaledF&& scaled_f, const index_cuts<Real>& cuts,
+                                             const Real& tolerance) {
     using std::exp;
     using std::log;
     const Real inf = std::numeric_limits<Real>::infinity();
     log_integral<Real> out;
     const Real left = log_f(Real(0)), right = log_f(Real(1));
-    const Real shift = left > right ? left : right;
-    if (shift == -inf) return out;
-    auto f = [&](const Real& x) {
-        const Real v = log_f(x);
-        return v == -inf ? Real(0) : Real(exp(v - shift));
-    };
+    Real shift = left > right ? left : right;
+    if (shift == -inf) {
+        // Both ends vanish (every grain's f in an empty regime, or Φ/F̄ = ∞ for a
+        // tiny F̄): the scale comes from the cuts and interior points, and where
+        // the integrand vanishes at all of them P is 0, not e^{−∞ − (−∞)}.
+        for (std::size_t k = 0; k < cuts.count; ++k) shift = std::max(shift, Real(log_f(cuts.at[k])));
+        for (int k = 1; k < 16; ++k) shift = std::max(shift, Real(log_f(Real(Real(k) / 16))));
+        if (shift == -inf) return out;
+    }
+    const Real scale = exp(-shift);
+    const Real inverse_scale = scale >= safe_log_threshold<Real>() && (boost::math::isfinite)(scale) ? scale : Real(0);
+    auto f = [&](const Real& x) { return scaled_f(x, shift, inverse_scale); };
     panel_set<Real, N> panels;
     Real a = 0;
     auto no_bound = [](const Real&) { return Real(-1); };
@@ -705,6 +947,7 @@ log_integral<Real> integrate_over_index_with(LogF&& log_f, const index_cuts<Real
     out.log_value = shift + log(sum);
     out.value = scaled_value(shift, sum);
     out.rel_error = panels.error() / sum;
+    out.rounding = integrand_rounding(Real(0), shift);
     return out;
 }
 
@@ -716,11 +959,25 @@ log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, cons
     });
 }
 
+/// `scaled_f(x, shift, inverse_scale)` is e^{log_f(x) − shift}, formed directly
+/// where the integrand can skip the logarithm (inverse_scale: e^{−shift}, or 0
+/// where that is not a normal number).
+template <class Real, class LogF, class ScaledF>
+log_integral<Real> integrate_over_index(LogF&& log_f, ScaledF&& scaled_f, const index_cuts<Real>& cuts,
+                                        const Real& tolerance) {
+    return with_kronrod_order(tolerance, [&](auto n) {
+        return integrate_over_index_with<decltype(n)::value>(log_f, scaled_f, cuts, tolerance);
+    });
+}
+
 template <class Real, class LogF>
 log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cuts, const Real& tolerance) {
-    return with_kronrod_order(tolerance, [&](auto n) {
-        return integrate_over_index_with<decltype(n)::value>(log_f, cuts, tolerance);
-    });
+    auto scaled = [&](const Real& x, const Real& shift, const Real&) {
+        using std::exp;
+        const Real v = log_f(x);
+        return v == -std::numeric_limits<Real>::infinity() ? Real(0) : Real(exp(v - shift));
+    };
+    return integrate_over_index(log_f, scaled, cuts, tolerance);
 }
 
 /// P(F̄) of any scene: the integrals its models leave, each with the Kronrod
@@ -738,7 +995,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
         const auto inner = strength_integral(g, h, mean_force, tolerance);
         result.evaluations = inner.evaluations;
         result.within_domain = inner.within_domain;
-        finish(result, inner.value, inner.log_value, inner.rel_error);
+        finish(result, inner.value, inner.log_value, inner.rel_error, inner.rounding);
         return result;
     } else {
         static_assert(!std::is_same_v<Size, no_size_model>,
@@ -761,19 +1018,29 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                 ++evaluations;
                 const Real density = size.pdf(index);
                 if (!(density > 0)) return -inf;
-                return log(density) + g.log_survival(x);
+                const Real log_s = g.log_survival(x);
+                return density == 1 ? log_s : Real(log(density) + log_s);
             };
-            const auto outer = integrate_over_index(log_integrand, cuts, tolerance);
+            auto scaled_integrand = [&](const Real& index, const Real& shift, const Real& inverse_scale) {
+                const Real x = deterministic_strength(sc.strength, size.radius(index)) / mean_force;
+                g.rebind(index);
+                if (x < g.domain_lower()) within_domain = false;
+                ++evaluations;
+                const Real density = size.pdf(index);
+                if (!(density > 0)) return Real(0);
+                return density * g.scaled_survival(x, shift, inverse_scale);
+            };
+            const auto outer = integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
             result.evaluations = evaluations;
             result.within_domain = within_domain;
-            finish(result, outer.value, outer.log_value, outer.rel_error);
+            finish(result, outer.value, outer.log_value, outer.rel_error, outer.rounding);
             return result;
         } else {
             // Eq. 13: strength integral inside the size integral; the tolerance is
             // shared so that the inner errors, compounded, stay within it.
             cuts.sort_unique();
             const Real inner_tolerance = tolerance / 4;
-            Real worst_inner_error = 0;
+            Real worst_inner_error = 0, worst_inner_rounding = 0;
             auto log_integrand = [&](const Real& index) {
                 const Real density = size.pdf(index);
                 if (!(density > 0)) return -inf;
@@ -783,12 +1050,14 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                 evaluations += inner.evaluations;
                 within_domain = within_domain && inner.within_domain;
                 worst_inner_error = std::max(worst_inner_error, inner.rel_error);
+                worst_inner_rounding = std::max(worst_inner_rounding, inner.rounding);
                 return log(density) + inner.log_value;
             };
             const auto outer = integrate_over_index(log_integrand, cuts, Real(tolerance / 2));
             result.evaluations = evaluations;
             result.within_domain = within_domain;
-            finish(result, outer.value, outer.log_value, Real(outer.rel_error + worst_inner_error));
+            finish(result, outer.value, outer.log_value, Real(outer.rel_error + worst_inner_error),
+                   Real(outer.rounding + worst_inner_rounding));
             return result;
         }
     }
@@ -833,6 +1102,30 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
     result.within_domain = strength.lower() / mean_force >= force.domain_lower();
     const Real t_lo = force.beta() * strength.lower() / mean_force;
     const Real t_hi = force.beta() * strength.upper() / mean_force;
+    // Bounds so close that Γ(s, t_lo) − Γ(s, t_hi) cancels (t_hi − t_lo lost to the
+    // rounding of each t: one ulp apart, nothing is left): the integral itself,
+    //   (kα/β) Φ_lo^n e^{−t_lo} ∫_0^w (1 + τ/Φ_lo)^n e^{−βτ/F̄} dτ,  w = Φ_hi − Φ_lo,
+    // whose width w is exact, by a fixed Gauss rule: over w ≤ Φ_lo/2 and βw/F̄ ≤ 1/2
+    // the integrand is analytic far beyond the interval (the nearest singularity,
+    // τ = −Φ_lo, leaves the rule's error below 1e-60).
+    const Real width = strength.upper() - strength.lower();
+    const Real width_t = force.beta() * width / mean_force;
+    if (strength.lower() > 0 && width <= strength.lower() / 2 && width_t <= Real(0.5)) {
+        using W = detail::working_precision_t<Real>;
+        const Real lo = strength.lower(), n = strength.exponent(), rate = force.beta() / mean_force;
+        const Real integral = boost::math::quadrature::gauss<Real, 30>::integrate(
+            [&](const Real& tau) {
+                using std::exp;
+                return Real(exp(n * boost::math::log1p(Real(tau / lo)) - rate * tau));
+            },
+            Real(0), width);
+        const Real t_lo_working = Real(W(force.beta()) * W(lo) / W(mean_force));
+        const Real log_value = log(strength.k()) + log(force.alpha()) - log(force.beta()) + n * log(lo) - t_lo_working +
+                               log(integral);
+        result.evaluations = 30;
+        detail::finish(result, Real(0), log_value, detail::closed_form_error(log_value));
+        return result;
+    }
     // ln(kα/β (F̄/β)^s) as a sum of logarithms: the quotients themselves may leave
     // the range of Real (α = 1e300, β = 1e-300) where their logarithms do not.
     const Real log_prefactor = log(strength.k()) + log(force.alpha()) - log(force.beta()) +

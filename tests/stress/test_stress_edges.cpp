@@ -116,26 +116,6 @@ outcome correct_or_rejected(const std::string& label, Make make, double mean_for
     return outcome::computed;
 }
 
-/// KNOWN FAILURE (probability.hpp): runs the case and prints what double gives
-/// against long double, asserting nothing; it says when the case starts passing.
-template <class Make>
-void known_failure(const std::string& label, Make make, double mean_force) {
-    std::string outcome;
-    try {
-        const auto r = crushprob::crush_probability(make(0.0), mean_force);
-        crushprob::evaluation_options<long double> o;
-        o.relative_tolerance = 1e-17L;
-        const auto ref = crushprob::crush_probability(make(0.0L), static_cast<long double>(mean_force), o);
-        char text[160];
-        std::snprintf(text, sizeof text, "ln P = %.17g, long double ln P = %.17Lg", r.log_value, ref.log_value);
-        outcome = text;
-        if (std::fabs((r.log_value - ref.log_value) / ref.log_value) <= 1e-10L) outcome += " - now passes: assert it again";
-    } catch (const std::exception& e) {
-        outcome = std::string("threw ") + typeid(e).name() + ": " + e.what();
-    }
-    std::printf("[edge] KNOWN FAILURE (probability.hpp) %s: %s\n", label.c_str(), outcome.c_str());
-}
-
 template <class Force, class Strength>
 auto plain(Force force, Strength strength) {
     return [=](auto zero) {
@@ -165,19 +145,20 @@ TEST(Edges, ForceParametersAtTheEdgesOfDoubleRange) {
         return plain(force, [](auto z) { using R = decltype(z); return crushprob::weibull_strength<R>(R(3), R(300)); });
     };
     correct_or_rejected("exponential_tail alpha=1e300, beta=1e-300 x weibull", with_weibull(et(1e300, 1e-300, 0)), 50);
-    // (With a Weibull, whose weakest grains alone could crush here, this one is the
-    // u-space KNOWN FAILURE of the strength tests; a power law n = −1.5 takes the
-    // generic path without it.)
+    // With a Weibull only the weakest grains can crush here (H(xF̄) below double
+    // range where g lives): the log-space strength integral (K4); a power law
+    // n = −1.5 takes the plain generic path.
+    correct_or_rejected("exponential_tail alpha=1e-300, beta=1e300 x weibull", with_weibull(et(1e-300, 1e300, 0)), 50);
     correct_or_rejected("exponential_tail alpha=1e-300, beta=1e300 x power_law n=-1.5",
                         plain(et(1e-300, 1e300, 0),
                               [](auto z) { using R = decltype(z); return crushprob::power_law_strength<R>(R(1), R(-1.5), R(160), R(640)); }),
                         50);
     correct_or_rejected("exponential_tail alpha=1e300, beta=1e-10 x weibull", with_weibull(et(1e300, 1e-10, 0)), 50);
-    // KNOWN FAILURE (probability.hpp): the Eq. 8 closed form takes ln(kα/β) and
-    // ln(F̄/β) as quotients, which over- or underflow: ln P = ±∞ for finite ln P.
-    known_failure("Eq. 8: exponential_tail alpha=1e300, beta=1e-300 x Eq. 3", with_eq3(et(1e300, 1e-300, 0)), 50);
-    known_failure("Eq. 8: exponential_tail alpha=1e-300, beta=1e300 x Eq. 3", with_eq3(et(1e-300, 1e300, 0)), 50);
-    known_failure("Eq. 8: exponential_tail alpha=1e300, beta=1e-10 x Eq. 3", with_eq3(et(1e300, 1e-10, 0)), 50);
+    // Regression (K1): the Eq. 8 closed form took ln(kα/β) and ln(F̄/β) as
+    // quotients, which over- or underflow: ln P = ±∞ for finite ln P.
+    correct_or_rejected("Eq. 8: exponential_tail alpha=1e300, beta=1e-300 x Eq. 3", with_eq3(et(1e300, 1e-300, 0)), 50);
+    correct_or_rejected("Eq. 8: exponential_tail alpha=1e-300, beta=1e300 x Eq. 3", with_eq3(et(1e-300, 1e300, 0)), 50);
+    correct_or_rejected("Eq. 8: exponential_tail alpha=1e300, beta=1e-10 x Eq. 3", with_eq3(et(1e300, 1e-10, 0)), 50);
     correct_or_rejected("exponential_tail f_min=1e300", with_eq3(et(247, 3.77, 1e300)), 50);
     correct_or_rejected("exponential_tail alpha=dbl_min", with_eq3(et(dbl_min, 3.77, 2)), 50);
 }
@@ -196,22 +177,21 @@ TEST(Edges, TwoRegimeParametersAtTheEdgesOfDoubleRange) {
     correct_or_rejected("two_regime A1=1e300", scene(1e300, 0.4, 0.34, 20.3, -4.67, -41.6, 0.9), 60);
     correct_or_rejected("two_regime B2=-1e-300", scene(0.74, 0.4, 0.34, 20.3, -1e-300, -41.6, 0.9), 60);
     correct_or_rejected("two_regime B2=-1e300", scene(0.74, 0.4, 0.34, 20.3, -1e300, -41.6, 0.9), 60);
-    // Regression of the model: cos θ came from a rounded radian argument (error 7e-8 in P).
-    // KNOWN FAILURE (probability.hpp): the Eq. 15 fast path evaluates Eq. 11 at its nodes
-    // with its own copy of the formulas, which does not have the model's fix (7.3e-8).
-    known_failure("two_regime theta_deg=89.9999999", scene(0.74, 0.4, 0.34, 20.3, -4.67, 89.9999999, 0.9), 60);
+    // Regression of the model: cos θ came from a rounded radian argument (error 7e-8
+    // in P); and of the Eq. 15 fast path (K6), which had its own copy of Eq. 11
+    // without that fix: it now evaluates the model's two_regime_terms.
+    correct_or_rejected("two_regime theta_deg=89.9999999", scene(0.74, 0.4, 0.34, 20.3, -4.67, 89.9999999, 0.9), 60);
     correct_or_rejected("two_regime u_break=1e300 (Gaussian only)", scene(0.74, 0.4, 0.34, 20.3, -4.67, -41.6, 1e300), 60);
     correct_or_rejected("two_regime u_break=-1e300 (exponential only)", scene(0.74, 0.4, 0.34, 20.3, -4.67, -41.6, -1e300), 60);
     correct_or_rejected("two_regime A1=0", scene(0, 0.4, 0.34, 20.3, -4.67, -41.6, 0.9), 60);
-    // Regression of the model: ln(A2/(−B2 cos θ)) overflowed for a tail this slow.
-    // KNOWN FAILURE (probability.hpp): the same fast-path copy of Eq. 11 still forms the
-    // quotient and returns P = 0 for ln P = 712.5.
-    known_failure("two_regime B2=-1e-308", scene(0.74, 0.4, 0.34, 20.3, -1e-308, -41.6, 0.9), 1e-3);
-    // KNOWN FAILURE (probability.hpp): with A2 = 0 every grain's f lies in the empty
-    // exponential regime, so ln S = −∞ at every point log_scale samples; the shift
-    // is then −∞ and exp(−∞ − (−∞)) = NaN reaches tanh–sinh, which throws
-    // boost::math::evaluation_error. P is exactly 0.
-    known_failure("two_regime A2=0 (Eq. 15)", scene(0.74, 0.4, 0.34, 0, -4.67, -41.6, 0.9), 60);
+    // Regression of the model: ln(A2/(−B2 cos θ)) overflowed for a tail this slow;
+    // and of the fast path's copy of Eq. 11 (K6), which formed the quotient: P = 0
+    // for ln P = 712.5.
+    correct_or_rejected("two_regime B2=-1e-308", scene(0.74, 0.4, 0.34, 20.3, -1e-308, -41.6, 0.9), 1e-3);
+    // Regression (K3): with A2 = 0 every grain's f lies in the empty exponential
+    // regime, ln S = −∞ at both ends of the size integral, and the −∞ shift gave
+    // NaN (boost::math::evaluation_error). P is exactly 0.
+    correct_or_rejected("two_regime A2=0 (Eq. 15)", scene(0.74, 0.4, 0.34, 0, -4.67, -41.6, 0.9), 60);
     correct_or_rejected("two_regime mu=1e300", scene(0.74, 1e300, 0.34, 20.3, -4.67, -41.6, 0.9), 60);
 }
 
@@ -236,13 +216,13 @@ TEST(Edges, StrengthParametersAtTheEdgesOfDoubleRange) {
     correct_or_rejected("weibull shape=1e-300", with_eq1(wb(1e-300, 300)), 50);
     correct_or_rejected("weibull shape=1e300", with_eq1(wb(1e300, 300)), 50);
     correct_or_rejected("weibull scale=1e-300", with_eq1(wb(3, 1e-300)), 50);
-    // KNOWN FAILURE (probability.hpp): the strength integral runs over u = H(Φ)/M;
-    // when the grains that can crush have u below the smallest double (here
-    // u ≈ (Φ/λ)³ ≈ 1e-900), the integrand vanishes at every node: P = 0 for
-    // ln P = −2075. Same for the uniform case below (relevant u ≈ 1e-306).
-    known_failure("weibull scale=1e300", with_eq1(wb(3, 1e300)), 50);
+    // Regression (K4): when the grains that can crush have H(Φ) below the smallest
+    // double (here (Φ/λ)³ ≈ 1e-900), the integrand vanished at every node: P = 0
+    // for ln P = −2061. The strength integral is then redone with ln H. Same for
+    // the uniform case below (H ≈ 1e-306).
+    correct_or_rejected("weibull scale=1e300", with_eq1(wb(3, 1e300)), 50);
     correct_or_rejected("uniform [0, 1e-300]", with_eq1(un(0, 1e-300)), 50);
-    known_failure("uniform [0, dbl_max]", with_eq1(un(0, dbl_max)), 50);
+    correct_or_rejected("uniform [0, dbl_max]", with_eq1(un(0, dbl_max)), 50);
     correct_or_rejected("uniform [1e300, 1.5e300]", with_eq1(un(1e300, 1.5e300)), 50);
     correct_or_rejected("lognormal log_sd=1e-300", with_eq1(ln(5.8, 1e-300)), 50);
     correct_or_rejected("lognormal log_sd=1e300", with_eq1(ln(5.8, 1e300)), 50);
@@ -283,24 +263,14 @@ TEST(Edges, SubnormalTinyAndHugeMeanForces) {
         // invalid_parameter naming log_upper_incomplete_gamma_ratio's 'z'.
         correct_or_rejected("Eq. 7" + at, eq7, f);
         correct_or_rejected("Eq. 8" + at, eq8, f);
-        if (f >= 1e30) {
-            correct_or_rejected("Eq. 15" + at, eq15, f);
-            correct_or_rejected("exp tail x weibull(0.5, 300)" + at, weibull_eq8, f);
-            correct_or_rejected("Eq. 1 x weibull(3, 300)" + at, weibull_eq7, f);
-        } else {
-            // KNOWN FAILURE (probability.hpp): at F̄ ≤ DBL_MIN every Φ/F̄ is ∞, ln S = −∞
-            // at every point of the size integral, and the −∞ shift gives NaN
-            // (boost::math::evaluation_error escapes; P is 0 to double precision).
-            if (f <= dbl_min) known_failure("Eq. 15" + at, eq15, f);
-            else correct_or_rejected("Eq. 15" + at, eq15, f);
-            // KNOWN FAILURE (probability.hpp): strengths from 0 N put all of P in a
-            // boundary layer at u ≈ (F̄/λ)^m, which the u-space tanh–sinh misses or
-            // underflows: for m = 0.5 at subnormal F̄ (ln P off by 4.5 at 1e-310), for
-            // m = 3 from 1e-30 down (8.6e-5 in ln P there; P = 0 for ln P = −2140 at 1e-300).
-            if (f < dbl_min) known_failure("exp tail x weibull(0.5, 300)" + at, weibull_eq8, f);
-            else correct_or_rejected("exp tail x weibull(0.5, 300)" + at, weibull_eq8, f);
-            known_failure("Eq. 1 x weibull(3, 300)" + at, weibull_eq7, f);
-        }
+        // Regressions (K3, K4): at F̄ ≤ DBL_MIN every Φ/F̄ of Eq. 15 is ∞ and the −∞
+        // shift gave NaN; strengths from 0 N put all of P where H(xF̄) is tiny,
+        // below double range (Weibull(3) from 1e-300 N) or formed from a subnormal
+        // product x F̄ (F̄ = 4.9e-324), which the log-space strength integral takes
+        // apart as ln x + ln F̄.
+        correct_or_rejected("Eq. 15" + at, eq15, f);
+        correct_or_rejected("exp tail x weibull(0.5, 300)" + at, weibull_eq8, f);
+        correct_or_rejected("Eq. 1 x weibull(3, 300)" + at, weibull_eq7, f);
     }
 }
 
@@ -328,11 +298,10 @@ TEST(Edges, BoundsOneUlpApartComputeTheLimit) {
     // The strength range is a single grain class: P → mass · S(Φ/F̄).
     const double lo = 160, hi = std::nextafter(160.0, 1e9);
     for (double f : {10.0, 80.0, 1000.0}) {
-        // KNOWN FAILURE (probability.hpp): the Eq. 8 closed form takes the difference
-        // Γ(s, t_lo) − Γ(s, t_hi) of two values one ulp apart: ln P off by 0.34 at
-        // 10 N, P = 0 at 80 N (true ln P = −40.3). (The long double reference,
-        // through the same difference, is good to ~5 digits only here.)
-        known_failure("Eq. 8 with power_law on [160, 160+ulp] at F = " + std::to_string(f),
+        // Regression (K2): the Eq. 8 closed form took the difference Γ(s, t_lo) −
+        // Γ(s, t_hi) of two values one ulp apart: ln P off by 0.34 at 10 N, P = 0 at
+        // 80 N (true ln P = −40.3). Close bounds now integrate over the exact width.
+        correct_or_rejected("Eq. 8 with power_law on [160, 160+ulp] at F = " + std::to_string(f),
                             plain([](auto z) { return eq2<decltype(z)>(); },
                                   [=](auto z) { using R = decltype(z); return crushprob::power_law_strength<R>(R(0.0395), R(-0.5), R(lo), R(hi)); }),
                             f);

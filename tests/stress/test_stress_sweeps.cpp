@@ -309,7 +309,17 @@ struct coverage_tally {
     std::size_t cases = 0, covered = 0, met_tolerance = 0, within_factor_1000 = 0;
     double worst_ratio = 0;
     std::string worst;
+    /// estimate / true error of every evaluation with a non-zero true error: an
+    /// estimate that covers by being uselessly large shows in the median.
+    std::vector<double> overestimate;
 };
+
+double median(std::vector<double> v) {
+    if (v.empty()) return std::nan("");
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
 
 }  // namespace
 
@@ -323,6 +333,7 @@ TEST(Tolerance, TighterNeverWorseAndTheEstimateBoundsTheTrueError) {
     const double tolerances[] = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
     coverage_tally tally;
     std::size_t covered_at[std::size(tolerances)] = {}, cases_at[std::size(tolerances)] = {};
+    std::vector<double> overestimate_at[std::size(tolerances)];
     for (const char* name : family_names) {
         const auto& cases = family(name);
         const int count = std::min<int>(property_scenes(name), static_cast<int>(cases.size()));
@@ -348,6 +359,10 @@ TEST(Tolerance, TighterNeverWorseAndTheEstimateBoundsTheTrueError) {
                     }
                     if (truth <= std::max(tol, rounding_floor(r.log_value))) ++tally.met_tolerance;
                     if (truth <= 1000 * r.rel_error) ++tally.within_factor_1000;
+                    if (truth > 0) {
+                        tally.overestimate.push_back(r.rel_error / truth);
+                        overestimate_at[t].push_back(r.rel_error / truth);
+                    }
                     if (truth / r.rel_error > tally.worst_ratio) {
                         tally.worst_ratio = truth / r.rel_error;
                         char numbers[96];
@@ -367,23 +382,17 @@ TEST(Tolerance, TighterNeverWorseAndTheEstimateBoundsTheTrueError) {
     const double rate = double(tally.covered) / double(tally.cases);
     std::printf("[stress] error estimate >= true error in %zu of %zu evaluations (%.2f %%); worst true/estimate %.3g at %s\n",
                 tally.covered, tally.cases, 100 * rate, tally.worst_ratio, tally.worst.c_str());
+    std::printf("[stress] median estimate / true error %.3g\n", median(tally.overestimate));
     for (std::size_t t = 0; t < std::size(tolerances); ++t)
-        std::printf("[stress]   tolerance %g: estimate >= true error in %zu of %zu\n", tolerances[t], covered_at[t],
-                    cases_at[t]);
+        std::printf("[stress]   tolerance %g: estimate >= true error in %zu of %zu (%.2f %%), median estimate / true "
+                    "error %.3g\n",
+                    tolerances[t], covered_at[t], cases_at[t], 100.0 * double(covered_at[t]) / double(cases_at[t]),
+                    median(overestimate_at[t]));
     std::printf("[stress] 1000 x estimate >= true error in %zu of %zu evaluations\n", tally.within_factor_1000, tally.cases);
     std::printf("[stress] true error within the requested tolerance (or 64 eps (1 + |ln P|)) in %zu of %zu evaluations\n",
                 tally.met_tolerance, tally.cases);
-    // KNOWN FAILURE (probability.hpp): the estimate covers the true error in only
-    // about four evaluations in five, not 99 %: finish() floors rel_error at 8 eps,
-    // but ln S itself carries ~eps times the size of its terms (|d| up to 1e4
-    // here) and the log-space shift and sum a few eps more, so wherever the
-    // quadrature has converged the reported error is below the rounding actually
-    // incurred (the printed worst case: the true error tens of times the estimate).
-    // The rate is printed above; restore this assertion with the lead's fix:
-    //     EXPECT_GE(rate, 0.99);
-    // Meanwhile the estimate must at least be an estimate, not noise: it bounds
-    // the true error within a factor 1000 in 99 % of evaluations.
-    EXPECT_GE(double(tally.within_factor_1000) / double(tally.cases), 0.99);
+    // Issue 7: the estimate bounds the true error in at least 99 % of evaluations.
+    EXPECT_GE(rate, 0.99);
 }
 
 // P(F̄) is non-decreasing in F̄: a stronger mean force crushes at least as much.

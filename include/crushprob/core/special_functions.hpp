@@ -47,6 +47,15 @@ Real log_diff_exp(const Real& a, const Real& b) {
 
 namespace detail {
 
+/// erfc in the fastest accurate form for the type: the C library's for the
+/// built-in floating types (a few ulps, a fraction of Boost's cost), Boost's otherwise.
+inline double fast_erfc(double x) { return std::erfc(x); }
+inline long double fast_erfc(long double x) { return std::erfc(x); }
+template <class Real>
+Real fast_erfc(const Real& x) {
+    return boost::math::erfc(x);
+}
+
 /// Values at or above this are normal numbers whose logarithm loses nothing.
 template <class Real>
 Real safe_log_threshold() {

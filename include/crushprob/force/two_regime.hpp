@@ -13,6 +13,93 @@
 #include <limits>
 
 namespace crushprob {
+namespace detail {
+
+/// Eq. 11 as a function of u = f cos θ + I_R sin θ, with every constant formed
+/// once (per model, not per evaluation) and in the form that cannot over- or
+/// underflow: the model's members and the quadratures of crush_probability,
+/// which evaluate it at their nodes without the argument checks, share these.
+template <class Real>
+struct two_regime_terms {
+    Real cos_theta = 1, sin_theta = 0, mu = 0, sigma = 1, B2 = -1, u_break = 0;
+    /// ln(A1/(σ√2π)), ln(A1/(2 cos θ)): −∞ when A1 = 0.
+    Real log_gauss = 0, log_gauss_weight = 0;
+    /// ln(A2/(−B2 cos θ)) as a sum of logarithms (the quotient overflows for
+    /// B2 = −1e-308), −∞ when A2 = 0; ln T, T = that factor times e^{B2 u_break},
+    /// the mass of the exponential regime.
+    Real log_tail_factor = 0, log_tail_mass = 0;
+    /// ln A2, −∞ when A2 = 0.
+    Real log_a2 = 0;
+    /// 1/(σ√2), z_b = (u_break − μ)/(σ√2) and erfc(z_b).
+    Real inverse_width = 1, z_break = 0, erfc_break = 0;
+    /// A1/(2 cos θ) and T, for the one-erfc form of the survival.
+    Real gauss_weight = 0, tail_mass = 0;
+    /// Whether the survival below the break may be G (erfc(z) − erfc(z_b)) + T:
+    /// that difference has an absolute error of a few ε·G·erfc(z), which T, a
+    /// lower bound of the survival there, keeps a few ε relative when
+    /// G erfc(z_b) ≤ 4T and T is a normal number; otherwise the log-space erfc
+    /// difference, which has no such floor, is taken.
+    bool one_erfc = false;
+
+    two_regime_terms() = default;
+    two_regime_terms(const Real& A1, const Real& mu_, const Real& sigma_, const Real& A2, const Real& B2_,
+                     const Real& theta_deg, const Real& u_break_)
+        : mu(mu_), sigma(sigma_), B2(B2_), u_break(u_break_) {
+        using std::abs;
+        using std::exp;
+        using std::log;
+        using std::sin;
+        // cos θ = sin(90° − |θ|): near ±90° the difference 90 − |θ| is exact in
+        // degrees, while cos of a rounded radian argument near π/2 loses
+        // relative accuracy as 1/cos θ (6e-8 at θ = 89.9999999°).
+        const Real degree = boost::math::constants::pi<Real>() / 180;
+        cos_theta = sin((90 - abs(theta_deg)) * degree);
+        sin_theta = sin(theta_deg * degree);
+        const Real inf = std::numeric_limits<Real>::infinity();
+        log_gauss = A1 > 0 ? Real(log(A1) - log(sigma) - log(boost::math::constants::root_two_pi<Real>())) : -inf;
+        log_gauss_weight = A1 > 0 ? Real(log(A1) - log(2 * cos_theta)) : -inf;
+        log_tail_factor = A2 > 0 ? Real(log(A2) - log(-B2) - log(cos_theta)) : -inf;
+        log_tail_mass = log_tail_factor + B2 * u_break;
+        log_a2 = A2 > 0 ? Real(log(A2)) : -inf;
+        inverse_width = 1 / (sigma * boost::math::constants::root_two<Real>());
+        z_break = (u_break - mu) * inverse_width;
+        erfc_break = fast_erfc(z_break);
+        gauss_weight = exp(log_gauss_weight);
+        tail_mass = exp(log_tail_mass);
+        one_erfc = A1 > 0 && tail_mass >= safe_log_threshold<Real>() && (boost::math::isfinite)(tail_mass) &&
+                   (boost::math::isfinite)(gauss_weight) && gauss_weight * erfc_break <= 4 * tail_mass &&
+                   (boost::math::isfinite)(inverse_width) && inverse_width > 0;
+    }
+
+    /// u at (f, I_R).
+    Real u(const Real& f, const Real& radius_index) const { return f * cos_theta + radius_index * sin_theta; }
+
+    /// ln G as a function of u (f ≥ 0 is the caller's).
+    Real log_pdf(const Real& u) const {
+        if (u <= u_break) {
+            const Real z = (u - mu) / sigma;
+            return log_gauss - z * z / 2;
+        }
+        return log_a2 + B2 * u;
+    }
+
+    /// ln ∫_u^∞ G dv / cos θ, the unnormalised survival as a function of u.
+    Real log_survival(const Real& u) const {
+        using std::log;
+        if (u >= u_break) return log_tail_factor + B2 * u;
+        if (one_erfc) return log(gauss_weight * (fast_erfc(Real((u - mu) * inverse_width)) - erfc_break) + tail_mass);
+        // ∫_u^{u_b} A1/(σ√2π) e^{-(v−μ)²/2σ²} dv / cos θ = A1/(2 cos θ) [erfc(z) − erfc(z_b)].
+        // z by division here: 1/(σ√2) may overflow where (u − μ)/(σ√2) does not.
+        const Real root2 = boost::math::constants::root_two<Real>();
+        const Real log_gaussian = log_gauss_weight > -std::numeric_limits<Real>::infinity()
+                                      ? Real(log_gauss_weight + log_erfc_difference(Real((u - mu) / (sigma * root2)),
+                                                                                    Real((u_break - mu) / (sigma * root2))))
+                                      : -std::numeric_limits<Real>::infinity();
+        return log_sum_exp(log_gaussian, log_tail_mass);
+    }
+};
+
+}  // namespace detail
 
 /// G(f, I_R) of Eq. 11, a Gaussian in u = f cos θ + I_R sin θ up to u_break
 /// and an exponential decay above it:
@@ -50,15 +137,7 @@ public:
             detail::throw_invalid(model, "theta_deg", "must lie in (-90, 90)", detail::format_value(theta_deg));
         detail::require_finite(model, "u_break", u_break);
         if (A1 == 0 && A2 == 0) detail::throw_invalid(model, "A2", "must be positive when A1 = 0 (zero mass)", "0");
-        using std::cos;
-        using std::sin;
-        // cos θ = sin(90° − |θ|): near ±90° the difference 90 − |θ| is exact in
-        // degrees, while cos of a rounded radian argument near π/2 loses
-        // relative accuracy as 1/cos θ (6e-8 at θ = 89.9999999°).
-        using std::abs;
-        const Real degree = boost::math::constants::pi<Real>() / 180;
-        cos_theta_ = sin((90 - abs(theta_deg)) * degree);
-        sin_theta_ = sin(theta_deg * degree);
+        terms_ = detail::two_regime_terms<Real>(A1, mu, sigma, A2, B2, theta_deg, u_break);
     }
 
     Real A1() const { return A1_; }
@@ -69,26 +148,20 @@ public:
     Real theta_deg() const { return theta_deg_; }
     Real u_break() const { return u_break_; }
     bool is_normalised() const { return normalised_; }
+    /// The constants of Eq. 11 in u, formed once; what the quadratures evaluate.
+    const detail::two_regime_terms<Real>& terms() const { return terms_; }
     Real domain_lower() const { return Real(0); }
 
     /// f* where the regimes meet at this radius index, or −1 when every f ≥ 0 is exponential.
     Real break_point(const Real& radius_index) const {
-        const Real f = (u_break_ - radius_index * sin_theta_) / cos_theta_;
+        const Real f = (u_break_ - radius_index * terms_.sin_theta) / terms_.cos_theta;
         return f > 0 ? f : Real(-1);
     }
 
     Real log_pdf(const Real& f, const Real& radius_index) const {
-        using std::log;
         check_index(radius_index);
         if (f < 0) return -std::numeric_limits<Real>::infinity();
-        const Real u = f * cos_theta_ + radius_index * sin_theta_;
-        Real value;
-        if (u <= u_break_) {
-            const Real z = (u - mu_) / sigma_;
-            value = log(A1_) - log(sigma_) - log(boost::math::constants::root_two_pi<Real>()) - z * z / 2;
-        } else {
-            value = log(A2_) + B2_ * u;
-        }
+        const Real value = terms_.log_pdf(terms_.u(f, radius_index));
         return normalised_ ? value - log_mass_unnormalised(radius_index) : value;
     }
     Real pdf(const Real& f, const Real& radius_index) const {
@@ -122,8 +195,9 @@ public:
     Real mean(const Real& radius_index) const {
         using std::exp;
         check_index(radius_index);
-        const Real u0 = radius_index * sin_theta_;  // u at f = 0
-        const Real shift = radius_index * sin_theta_;
+        const Real cos_theta_ = terms_.cos_theta;
+        const Real u0 = radius_index * terms_.sin_theta;  // u at f = 0
+        const Real shift = u0;
         Real moment = 0;
         if (u0 < u_break_ && A1_ > 0) {
             const Real root2 = boost::math::constants::root_two<Real>();
@@ -158,25 +232,11 @@ private:
     }
 
     Real log_survival_unnormalised(const Real& x, const Real& radius_index) const {
-        using std::log;
-        const Real u = x * cos_theta_ + radius_index * sin_theta_;
-        // Logarithms of the factors, not of the quotient: A2/(−B2 cos θ) overflows
-        // for a slowly decaying tail (B2 = −1e-308) where the survival need not.
-        const Real log_tail_factor = log(A2_) - log(-B2_) - log(cos_theta_);
-        if (u >= u_break_) return log_tail_factor + B2_ * u;
-        // ∫_u^{u_b} A1/(σ√2π) e^{-(v−μ)²/2σ²} dv / cos θ = A1/(2 cos θ) [erfc(z) − erfc(z_b)].
-        const Real root2 = boost::math::constants::root_two<Real>();
-        const Real log_gaussian =
-            A1_ > 0 ? log(A1_) - log(2 * cos_theta_) +
-                          log_erfc_difference(Real((u - mu_) / (sigma_ * root2)),
-                                              Real((u_break_ - mu_) / (sigma_ * root2)))
-                    : -std::numeric_limits<Real>::infinity();
-        const Real log_exponential = A2_ > 0 ? log_tail_factor + B2_ * u_break_ : -std::numeric_limits<Real>::infinity();
-        return log_sum_exp(log_gaussian, log_exponential);
+        return terms_.log_survival(terms_.u(x, radius_index));
     }
 
     Real A1_, mu_, sigma_, A2_, B2_, theta_deg_, u_break_;
-    Real cos_theta_ = 1, sin_theta_ = 0;
+    detail::two_regime_terms<Real> terms_;
     bool normalised_ = false;
 };
 
