@@ -190,34 +190,6 @@ const std::vector<scene_case>& family(const std::string& name) {
 const char* const family_names[] = {"power_exp x power_law", "exp_tail x power_law", "power_exp x weibull",
                                     "exp_tail x weibull", "two_regime x char_stress", "two_regime x weibull_char"};
 
-// KNOWN FAILURE (probability.hpp): the strength integral over u = H(Φ)/M loses
-// whole powers of two when only the weakest grains can crush (a steep Weibull,
-// shape ≳ 30, at F̄ ≈ 1e-3 N, P ≈ 1e-130): at the default tolerance tanh–sinh
-// runs to its last level (133725 evaluations) and returns P/128 exactly, with
-// rel_error = 2; at 1e-6 it is right to 2e-9. Minimal reproduction in
-// docs/reliability.md. These (case, F̄) pairs are evaluated and printed, never
-// asserted, until the lead's fix lands; the sweep says when one starts passing.
-struct known_failure {
-    const char* key;
-    double mean_force;
-};
-const known_failure known_failures[] = {
-    {"power_exp x weibull#3", 0.0014199069278042395},
-    {"exp_tail x weibull#8", 0.0015373144891593902},
-};
-
-bool is_known_failure(const std::string& key, double mean_force) {
-    for (const auto& k : known_failures)
-        if (key == k.key && mean_force == k.mean_force) return true;
-    return false;
-}
-
-bool has_known_failure(const std::string& key) {
-    for (const auto& k : known_failures)
-        if (key == k.key) return true;
-    return false;
-}
-
 std::string at(const scene_case& c, double f) {
     std::ostringstream s;
     s.precision(17);
@@ -248,14 +220,6 @@ TEST_P(Sweep, DoubleMatchesFiftyDigitsAndStaysAProbability) {
             }
             const auto start = std::chrono::steady_clock::now();
             const auto& ref = c.reference(f);
-            if (is_known_failure(c.key, f)) {
-                const double error = acceptance_error(r, ref);
-                std::printf("[stress] KNOWN FAILURE (probability.hpp) %s: ln P = %.17g, 50-digit ln P = %.17g, error %.3g, "
-                            "rel_error %.3g, %zu evaluations%s\n",
-                            where.c_str(), r.log_value, static_cast<double>(ref.log_value), error, r.rel_error, r.evaluations,
-                            error <= 1e-10 ? " - now passes: remove it from known_failures" : "");
-                continue;
-            }
             if (verbose())
                 std::printf("[stress]   %s: ln P %.17g, 50 digits in %.3f s\n", where.c_str(),
                             static_cast<double>(ref.log_value),
@@ -340,7 +304,6 @@ TEST(Tolerance, TighterNeverWorseAndTheEstimateBoundsTheTrueError) {
         for (int n = 0; n < count; ++n) {
             const auto& c = cases[static_cast<std::size_t>(n)];
             for (double f : c.mean_forces) {
-                if (is_known_failure(c.key, f)) continue;
                 const auto& ref = c.reference(f);
                 double previous = std::numeric_limits<double>::infinity();
                 double previous_tolerance = 0;
@@ -405,9 +368,6 @@ TEST(Monotone, ProbabilityIsNonDecreasingInTheMeanForce) {
         const int count = std::min<int>(property_scenes(name), static_cast<int>(cases.size()));
         for (int n = 0; n < count; ++n) {
             const auto& c = cases[static_cast<std::size_t>(n)];
-            // KNOWN FAILURE (probability.hpp): see known_failures; those scenes' P/128
-            // at small F̄ shows as a fall here too.
-            if (has_known_failure(c.key)) continue;
             probability_result<double> previous{};
             double previous_f = 0;
             for (int k = 0; k <= 45; ++k) {
@@ -416,10 +376,10 @@ TEST(Monotone, ProbabilityIsNonDecreasingInTheMeanForce) {
                 const auto r = c.evaluate(f, 1e-12);
                 if (k > 0) {
                     ++pairs;
-                    // Near P = 1, ln P ≈ 0 wanders by ~1e-13 (the estimate misses rounding,
-                    // see the tolerance test): a fall counts beyond the accuracy P must have.
-                    const double slack =
-                        std::max(previous.rel_error + r.rel_error, 1e-10 * std::max(1.0, std::abs(r.log_value)));
+                    // A fall counts beyond the two results' own error estimates, which
+                    // cover rounding too (the tolerance test checks that they bound the
+                    // true error).
+                    const double slack = previous.rel_error + r.rel_error;
                     EXPECT_GE(r.log_value, previous.log_value - slack)
                         << at(c, f) << ": ln P fell from " << previous.log_value << " at F = " << previous_f;
                 }
