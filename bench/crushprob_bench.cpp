@@ -315,7 +315,9 @@ void add_case(const std::string& name, const std::string& reference_key, const S
 }
 
 /// Curves: crush_probability_curve over `points` F̄ at 1e-12, to compare with the
-/// single points of the table (a curve must cost no more per point).
+/// single points of the table (a curve must cost no more per point): a fresh
+/// curve per pass (allocation and first-touch page faults included) and one
+/// curve refilled in place (its storage reused, as when many curves are computed).
 struct curve_row {
     std::string scene;
     long points = 0;
@@ -331,6 +333,18 @@ void add_curve(const std::string& name, const Scene& scene, double last_fbar, lo
         crushprob::evaluation_options<double> options;
         options.relative_tolerance = 1e-12;
         for (auto _ : state) benchmark::DoNotOptimize(crushprob::crush_probability_curve(scene, fbars, options).value.sum());
+        state.counters["points"] = double(fbars.size());
+    })->Repetitions(3)->ReportAggregatesOnly(true)->Iterations(1);
+    const std::string reuse_name = name + "/curve_reused";
+    benchmark::RegisterBenchmark(reuse_name.c_str(), [scene, fbars](benchmark::State& state) {
+        crushprob::evaluation_options<double> options;
+        options.relative_tolerance = 1e-12;
+        crushprob::probability_curve<double> curve;
+        crushprob::crush_probability_curve(scene, fbars, curve, options);  // storage allocated outside the timing
+        for (auto _ : state) {
+            crushprob::crush_probability_curve(scene, fbars, curve, options);
+            benchmark::DoNotOptimize(curve.value.sum());
+        }
         state.counters["points"] = double(fbars.size());
     })->Repetitions(3)->ReportAggregatesOnly(true)->Iterations(1);
 }
@@ -378,15 +392,20 @@ void print_table(const table_reporter& reporter) {
                     r.error, r.evaluations, r.baseline_ns, r.baseline_error,
                     r.baseline_failures ? " (GSL error status)" : "", r.baseline_ns / r.ns, equal);
     }
-    std::printf("\n| scene | curve points | curve ns/point | single points ns/point (tol 1e-12) | ratio |\n");
-    std::printf("|---|---|---|---|---|\n");
+    std::printf("\n| scene | curve points | curve ns/point | reused curve ns/point | single points ns/point (tol 1e-12) |"
+                " ratio | reused ratio |\n");
+    std::printf("|---|---|---|---|---|---|---|\n");
     for (const auto& c : curve_rows) {
-        auto it = reporter.ns_per_point.find(c.scene + "/curve");
-        const double curve_ns = it == reporter.ns_per_point.end() ? std::nan("") : it->second;
+        auto find = [&](const std::string& key) {
+            auto it = reporter.ns_per_point.find(key);
+            return it == reporter.ns_per_point.end() ? std::nan("") : it->second;
+        };
+        const double curve_ns = find(c.scene + "/curve"), reused_ns = find(c.scene + "/curve_reused");
         double single = std::nan("");
         for (const auto& r : rows)
             if (r.scene == c.scene && r.tolerance == 1e-12) single = r.ns;
-        std::printf("| %s | %ld | %.4g | %.4g | %.2f |\n", c.scene.c_str(), c.points, curve_ns, single, curve_ns / single);
+        std::printf("| %s | %ld | %.4g | %.4g | %.4g | %.2f | %.2f |\n", c.scene.c_str(), c.points, curve_ns, reused_ns, single,
+                    curve_ns / single, reused_ns / single);
     }
 }
 

@@ -240,3 +240,17 @@ TEST(FastPaths, ACurveIsItsPoints) {
     for (Eigen::Index k = 0; k < grid.size(); ++k)
         EXPECT_EQ(curve.log_value[k], crush_probability(eq15<double>(), grid[k]).log_value) << grid[k];
 }
+
+TEST(FastPaths, ACurveRefilledInPlaceIsItsPointsAndAllocatesNothing) {
+    Eigen::ArrayXd grid = Eigen::ArrayXd::LinSpaced(101, 10, 80);
+    crushprob::probability_curve<double> curve;
+    crushprob::crush_probability_curve(eq8<double>(), grid, curve);
+    const long before = allocations.load();
+    crushprob::crush_probability_curve(eq8<double>(), grid, curve);
+    crushprob::crush_probability_curve(eq15<double>(), grid, curve);
+    EXPECT_EQ(allocations.load() - before, 0);
+    for (Eigen::Index k = 0; k < grid.size(); ++k) {
+        EXPECT_EQ(curve.log_value[k], crush_probability(eq15<double>(), grid[k]).log_value) << grid[k];
+        EXPECT_EQ(curve.evaluations[static_cast<std::size_t>(k)], crush_probability(eq15<double>(), grid[k]).evaluations);
+    }
+}
