@@ -247,12 +247,17 @@ struct force_at<power_exponential_force<Real>, Real> : bound_force<power_exponen
         return model.log_survival(x);
     }
     /// b ln(x + a), cx and d: each carries its rounding into ln g (|d| reaches 1e4).
+    /// |ln(x + a)| from the binary exponent, (|e| + 1) ln 2 ≥ |ln y| for y = m 2^e:
+    /// a bound is all a rounding estimate needs, and it costs no logarithm.
     Real log_term_magnitude(const Real& x) const {
         using std::abs;
-        using std::log;
+        using std::frexp;
         const Real xc = x > 0 && (boost::math::isfinite)(x) ? x : Real(0);
-        const Real power = xc + model.a() > 0 ? Real(model.b() * abs(log(xc + model.a()))) : Real(0);
-        return power + model.c() * xc + abs(model.d());
+        const Real y = xc + model.a();
+        int exponent = 0;
+        if (y > 0) (void)frexp(y, &exponent);
+        const Real log_size = y > 0 ? Real((std::abs(exponent) + 1) * boost::math::constants::ln_two<Real>()) : Real(0);
+        return model.b() * log_size + model.c() * xc + abs(model.d());
     }
 };
 
