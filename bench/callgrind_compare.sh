@@ -28,5 +28,5 @@ for case in "eq7 1e-12 1" "eq8 1e-12 20" "eq15 1e-12 1" "eq13 1e-10 1" "call 1e-
     total=$(ir "$work/$rev/driver" "$1" "$2" "$3")
     per+=("$(( (total - start) / (30 * $3) ))")
   done
-  printf "%-6s %-8s %18s %18s %8.0f\n" "$1" "$2" "${per[0]}" "${per[1]}" "$(echo "${per[0]} / ${per[1]}" | bc -l)"
+  printf "%-6s %-8s %18s %18s %8.2f\n" "$1" "$2" "${per[0]}" "${per[1]}" "$(echo "${per[0]} / ${per[1]}" | bc -l)"
 done
