@@ -305,6 +305,17 @@ TEST(Edges, BoundsOneUlpApartComputeTheLimit) {
                             plain([](auto z) { return eq2<decltype(z)>(); },
                                   [=](auto z) { using R = decltype(z); return crushprob::power_law_strength<R>(R(0.0395), R(-0.5), R(lo), R(hi)); }),
                             f);
+        {
+            // And against the limit itself, independent of the closed form's
+            // algorithm (which the long double reference shares): mass · S(Φ_lo/F̄),
+            // exact to the integrand's variation over one ulp, β·ulp/F̄ ~ 1e-14.
+            const crushprob::power_law_strength<long double> narrow(0.0395L, -0.5L, lo, hi);
+            const long double limit = narrow.mass() * eq2<long double>().survival(static_cast<long double>(lo) / f);
+            const double p = crushprob::crush_probability(
+                                 crushprob::make_scene(eq2<double>(), crushprob::power_law_strength<double>(0.0395, -0.5, lo, hi)), f)
+                                 .value;
+            EXPECT_LE(std::fabs(static_cast<double>((p - limit) / limit)), 1e-10) << "F = " << f << ": P = " << p;
+        }
         correct_or_rejected("Eq. 2 with power_law exponent -1.5 (generic path) on [160, 160+ulp] at F = " + std::to_string(f),
                             plain([](auto z) { return eq2<decltype(z)>(); },
                                   [=](auto z) { using R = decltype(z); return crushprob::power_law_strength<R>(R(0.0395), R(-1.5), R(lo), R(hi)); }),
