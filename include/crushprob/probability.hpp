@@ -329,10 +329,27 @@ struct force_at<two_regime_force<Real>, Real> : bound_force<two_regime_force<Rea
     }
 };
 
+/// What a strength at one radius derives from its cdf unless it knows better:
+/// ln H (the log-space strength integral, where H underflows, takes it), and
+/// both at Φ = x F̄ (models whose cdf is a function of ln Φ take x and F̄ apart:
+/// for a subnormal F̄ the product keeps a few bits only).
+template <class Derived, class Real>
+struct strength_cdf_forms {
+    Real log_cdf(const Real& phi) const {
+        using std::log;
+        return log(self().cdf(phi));
+    }
+    Real log_cdf_of(const Real& x, const Real& mean_force) const { return self().log_cdf(Real(x * mean_force)); }
+    Real cdf_of(const Real& x, const Real& mean_force) const { return self().cdf(Real(x * mean_force)); }
+
+private:
+    const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
 /// The strength at one radius: support, mass and cdf, with the radius passed only
 /// to size-conditional models. Specialisations keep per-radius constants.
 template <class Strength, class Real>
-struct strength_at {
+struct strength_at : strength_cdf_forms<strength_at<Strength, Real>, Real> {
     const Strength& model;
     Real radius;
     strength_at(const Strength& m, const Real& r) : model(m), radius(r) {}
@@ -352,16 +369,6 @@ struct strength_at {
         if constexpr (Strength::dependence == strength_dependence::conditional_on_radius) return model.cdf(phi, radius);
         else return model.cdf(phi);
     }
-    /// ln H(Φ), for the log-space strength integral (where H underflows, models
-    /// that can give it exactly specialise this).
-    Real log_cdf(const Real& phi) const {
-        using std::log;
-        return log(cdf(phi));
-    }
-    /// ln H(x F̄): models whose cdf is a function of ln Φ take x and F̄ apart (for a
-    /// subnormal F̄ the product keeps a few bits only).
-    Real log_cdf_of(const Real& x, const Real& mean_force) const { return log_cdf(Real(x * mean_force)); }
-    Real cdf_of(const Real& x, const Real& mean_force) const { return cdf(Real(x * mean_force)); }
 };
 
 /// ln(1 − e^{−(Φ/λ)^m}) without forming (Φ/λ)^m where it underflows (a Weibull
@@ -420,7 +427,7 @@ struct strength_at<weibull_strength<Real>, Real> {
 /// Uniform strengths: ln((Φ − lo)/(hi − lo)) as a difference of logarithms
 /// (on [0, DBL_MAX] the quotient is subnormal).
 template <class Real>
-struct strength_at<uniform_strength<Real>, Real> {
+struct strength_at<uniform_strength<Real>, Real> : strength_cdf_forms<strength_at<uniform_strength<Real>, Real>, Real> {
     const uniform_strength<Real>& model;
     Real radius;
     strength_at(const uniform_strength<Real>& m, const Real& r) : model(m), radius(r) {}
@@ -434,14 +441,12 @@ struct strength_at<uniform_strength<Real>, Real> {
         if (!(phi < model.upper())) return Real(0);
         return log(Real(phi - model.lower())) - log(Real(model.upper() - model.lower()));
     }
-    Real log_cdf_of(const Real& x, const Real& mean_force) const { return log_cdf(Real(x * mean_force)); }
-    Real cdf_of(const Real& x, const Real& mean_force) const { return cdf(Real(x * mean_force)); }
 };
 
 /// Eq. 3 and every power law: k ∫_lo^Φ t^a dt; for a = −1/2 (Eq. 3) the
 /// difference of square roots as 2k(Φ − lo)/(√Φ + √lo), free of cancellation.
 template <class Real>
-struct strength_at<power_law_strength<Real>, Real> {
+struct strength_at<power_law_strength<Real>, Real> : strength_cdf_forms<strength_at<power_law_strength<Real>, Real>, Real> {
     const power_law_strength<Real>& model;
     Real radius, lo, hi, total, root_lo;
     bool root;
@@ -458,18 +463,13 @@ struct strength_at<power_law_strength<Real>, Real> {
         if (root) return 2 * model.k() * (phi - lo) / (sqrt(phi) + root_lo);
         return model.cdf(phi);
     }
-    Real log_cdf(const Real& phi) const {
-        using std::log;
-        return log(cdf(phi));
-    }
-    Real log_cdf_of(const Real& x, const Real& mean_force) const { return log_cdf(Real(x * mean_force)); }
-    Real cdf_of(const Real& x, const Real& mean_force) const { return cdf(Real(x * mean_force)); }
 };
 
 /// The size-scaled Weibull: its scale at this radius once (the model recomputes
 /// it, with a power, at every call), then 1 − e^{−(Φ/λ)^m} by expm1.
 template <class Real>
-struct strength_at<weibull_characteristic_stress_strength<Real>, Real> {
+struct strength_at<weibull_characteristic_stress_strength<Real>, Real>
+    : strength_cdf_forms<strength_at<weibull_characteristic_stress_strength<Real>, Real>, Real> {
     const weibull_characteristic_stress_strength<Real>& model;
     Real radius, scale, shape;
     int integer_shape;  // m when it is a small integer (a product beats pow), else 0
@@ -495,7 +495,6 @@ struct strength_at<weibull_characteristic_stress_strength<Real>, Real> {
     Real log_cdf_of(const Real& x, const Real& mean_force) const {
         return weibull_log_cdf_of(shape, scale, x, mean_force);
     }
-    Real cdf_of(const Real& x, const Real& mean_force) const { return cdf(Real(x * mean_force)); }
 
 private:
     static int small_integer(const Real& m) {
