@@ -190,34 +190,6 @@ const std::vector<scene_case>& family(const std::string& name) {
 const char* const family_names[] = {"power_exp x power_law", "exp_tail x power_law", "power_exp x weibull",
                                     "exp_tail x weibull", "two_regime x char_stress", "two_regime x weibull_char"};
 
-// KNOWN FAILURE (probability.hpp): the strength integral over u = H(Φ)/M loses
-// whole powers of two when only the weakest grains can crush (a steep Weibull,
-// shape ≳ 30, at F̄ ≈ 1e-3 N, P ≈ 1e-130): at the default tolerance tanh–sinh
-// runs to its last level (133725 evaluations) and returns P/128 exactly, with
-// rel_error = 2; at 1e-6 it is right to 2e-9. Minimal reproduction in
-// docs/reliability.md. These (case, F̄) pairs are evaluated and printed, never
-// asserted, until the lead's fix lands; the sweep says when one starts passing.
-struct known_failure {
-    const char* key;
-    double mean_force;
-};
-const known_failure known_failures[] = {
-    {"power_exp x weibull#3", 0.0014199069278042395},
-    {"exp_tail x weibull#8", 0.0015373144891593902},
-};
-
-bool is_known_failure(const std::string& key, double mean_force) {
-    for (const auto& k : known_failures)
-        if (key == k.key && mean_force == k.mean_force) return true;
-    return false;
-}
-
-bool has_known_failure(const std::string& key) {
-    for (const auto& k : known_failures)
-        if (key == k.key) return true;
-    return false;
-}
-
 std::string at(const scene_case& c, double f) {
     std::ostringstream s;
     s.precision(17);
@@ -248,14 +220,6 @@ TEST_P(Sweep, DoubleMatchesFiftyDigitsAndStaysAProbability) {
             }
             const auto start = std::chrono::steady_clock::now();
             const auto& ref = c.reference(f);
-            if (is_known_failure(c.key, f)) {
-                const double error = acceptance_error(r, ref);
-                std::printf("[stress] KNOWN FAILURE (probability.hpp) %s: ln P = %.17g, 50-digit ln P = %.17g, error %.3g, "
-                            "rel_error %.3g, %zu evaluations%s\n",
-                            where.c_str(), r.log_value, static_cast<double>(ref.log_value), error, r.rel_error, r.evaluations,
-                            error <= 1e-10 ? " - now passes: remove it from known_failures" : "");
-                continue;
-            }
             if (verbose())
                 std::printf("[stress]   %s: ln P %.17g, 50 digits in %.3f s\n", where.c_str(),
                             static_cast<double>(ref.log_value),
@@ -309,7 +273,17 @@ struct coverage_tally {
     std::size_t cases = 0, covered = 0, met_tolerance = 0, within_factor_1000 = 0;
     double worst_ratio = 0;
     std::string worst;
+    /// estimate / true error of every evaluation with a non-zero true error: an
+    /// estimate that covers by being uselessly large shows in the median.
+    std::vector<double> overestimate;
 };
+
+double median(std::vector<double> v) {
+    if (v.empty()) return std::nan("");
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
 
 }  // namespace
 
@@ -323,13 +297,13 @@ TEST(Tolerance, TighterNeverWorseAndTheEstimateBoundsTheTrueError) {
     const double tolerances[] = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
     coverage_tally tally;
     std::size_t covered_at[std::size(tolerances)] = {}, cases_at[std::size(tolerances)] = {};
+    std::vector<double> overestimate_at[std::size(tolerances)];
     for (const char* name : family_names) {
         const auto& cases = family(name);
         const int count = std::min<int>(property_scenes(name), static_cast<int>(cases.size()));
         for (int n = 0; n < count; ++n) {
             const auto& c = cases[static_cast<std::size_t>(n)];
             for (double f : c.mean_forces) {
-                if (is_known_failure(c.key, f)) continue;
                 const auto& ref = c.reference(f);
                 double previous = std::numeric_limits<double>::infinity();
                 double previous_tolerance = 0;
@@ -348,6 +322,10 @@ TEST(Tolerance, TighterNeverWorseAndTheEstimateBoundsTheTrueError) {
                     }
                     if (truth <= std::max(tol, rounding_floor(r.log_value))) ++tally.met_tolerance;
                     if (truth <= 1000 * r.rel_error) ++tally.within_factor_1000;
+                    if (truth > 0) {
+                        tally.overestimate.push_back(r.rel_error / truth);
+                        overestimate_at[t].push_back(r.rel_error / truth);
+                    }
                     if (truth / r.rel_error > tally.worst_ratio) {
                         tally.worst_ratio = truth / r.rel_error;
                         char numbers[96];
@@ -367,23 +345,17 @@ TEST(Tolerance, TighterNeverWorseAndTheEstimateBoundsTheTrueError) {
     const double rate = double(tally.covered) / double(tally.cases);
     std::printf("[stress] error estimate >= true error in %zu of %zu evaluations (%.2f %%); worst true/estimate %.3g at %s\n",
                 tally.covered, tally.cases, 100 * rate, tally.worst_ratio, tally.worst.c_str());
+    std::printf("[stress] median estimate / true error %.3g\n", median(tally.overestimate));
     for (std::size_t t = 0; t < std::size(tolerances); ++t)
-        std::printf("[stress]   tolerance %g: estimate >= true error in %zu of %zu\n", tolerances[t], covered_at[t],
-                    cases_at[t]);
+        std::printf("[stress]   tolerance %g: estimate >= true error in %zu of %zu (%.2f %%), median estimate / true "
+                    "error %.3g\n",
+                    tolerances[t], covered_at[t], cases_at[t], 100.0 * double(covered_at[t]) / double(cases_at[t]),
+                    median(overestimate_at[t]));
     std::printf("[stress] 1000 x estimate >= true error in %zu of %zu evaluations\n", tally.within_factor_1000, tally.cases);
     std::printf("[stress] true error within the requested tolerance (or 64 eps (1 + |ln P|)) in %zu of %zu evaluations\n",
                 tally.met_tolerance, tally.cases);
-    // KNOWN FAILURE (probability.hpp): the estimate covers the true error in only
-    // about four evaluations in five, not 99 %: finish() floors rel_error at 8 eps,
-    // but ln S itself carries ~eps times the size of its terms (|d| up to 1e4
-    // here) and the log-space shift and sum a few eps more, so wherever the
-    // quadrature has converged the reported error is below the rounding actually
-    // incurred (the printed worst case: the true error tens of times the estimate).
-    // The rate is printed above; restore this assertion with the lead's fix:
-    //     EXPECT_GE(rate, 0.99);
-    // Meanwhile the estimate must at least be an estimate, not noise: it bounds
-    // the true error within a factor 1000 in 99 % of evaluations.
-    EXPECT_GE(double(tally.within_factor_1000) / double(tally.cases), 0.99);
+    // Issue 7: the estimate bounds the true error in at least 99 % of evaluations.
+    EXPECT_GE(rate, 0.99);
 }
 
 // P(F̄) is non-decreasing in F̄: a stronger mean force crushes at least as much.
@@ -396,9 +368,6 @@ TEST(Monotone, ProbabilityIsNonDecreasingInTheMeanForce) {
         const int count = std::min<int>(property_scenes(name), static_cast<int>(cases.size()));
         for (int n = 0; n < count; ++n) {
             const auto& c = cases[static_cast<std::size_t>(n)];
-            // KNOWN FAILURE (probability.hpp): see known_failures; those scenes' P/128
-            // at small F̄ shows as a fall here too.
-            if (has_known_failure(c.key)) continue;
             probability_result<double> previous{};
             double previous_f = 0;
             for (int k = 0; k <= 45; ++k) {
@@ -407,10 +376,10 @@ TEST(Monotone, ProbabilityIsNonDecreasingInTheMeanForce) {
                 const auto r = c.evaluate(f, 1e-12);
                 if (k > 0) {
                     ++pairs;
-                    // Near P = 1, ln P ≈ 0 wanders by ~1e-13 (the estimate misses rounding,
-                    // see the tolerance test): a fall counts beyond the accuracy P must have.
-                    const double slack =
-                        std::max(previous.rel_error + r.rel_error, 1e-10 * std::max(1.0, std::abs(r.log_value)));
+                    // A fall counts beyond the two results' own error estimates, which
+                    // cover rounding too (the tolerance test checks that they bound the
+                    // true error).
+                    const double slack = previous.rel_error + r.rel_error;
                     EXPECT_GE(r.log_value, previous.log_value - slack)
                         << at(c, f) << ": ln P fell from " << previous.log_value << " at F = " << previous_f;
                 }
