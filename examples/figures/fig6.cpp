@@ -14,8 +14,10 @@
 #include <crushprob/crushprob.hpp>
 #include <crushprob/fit/force_fits.hpp>
 #include <crushprob/fit/histogram.hpp>
+#include <crushprob/paper.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 
 namespace {
@@ -24,9 +26,37 @@ using figures::csv_writer;
 
 constexpr double stress_levels[] = {2e6, 4e6, 8e6};  // Pa: three stress levels of Figs. 1 and 2
 
-const char* eq3_scene = R"({"strength": {"type": "power_law", "k": 0.0395, "exponent": -0.5, "min": 160, "max": 640}})";
+crushprob::power_law_strength<double> eq3() { return crushprob::paper::eq3_strength(); }
 
-crushprob::power_law_strength<double> eq3() { return {0.0395, -0.5, 160, 640}; }
+/// Eq. 3 as the DEM kernel's strength file, written from the same factory (digits that round-trip).
+std::string eq3_scene() {
+    const auto h = eq3();
+    std::ostringstream json;
+    json.precision(std::numeric_limits<double>::max_digits10);
+    json << R"({"strength": {"type": "power_law", "k": )" << h.k() << R"(, "exponent": )" << h.exponent()
+         << R"(, "min": )" << h.lower() << R"(, "max": )" << h.upper() << "}}";
+    return json.str();
+}
+
+/// The kernel's Eq. 1 fit beside the paper's printed values (and the printed d normalised to
+/// mass one, since the printed Eq. 1 has mass 0.3998), with standard errors and chi2/dof.
+void print_eq1_comparison(const crushprob::force_fit_result<crushprob::power_exponential_force<double>>& fit,
+                          std::size_t samples) {
+    const auto paper = crushprob::paper::eq1_force();
+    const double paper_values[] = {paper.a(), paper.b(), paper.c(), paper.d()};
+    const double paper_normalised[] = {paper.a(), paper.b(), paper.c(), paper.normalised().d()};
+    std::printf("kernel fit eq1 (%zu pooled samples; %zu at f = 0 set aside, unloaded fraction %.4f +- %.4f):\n", samples,
+                fit.unloaded_count, fit.unloaded_fraction.value, fit.unloaded_fraction.standard_error);
+    std::printf("  %-4s %22s %22s %10s %18s\n", "", "kernel (+- Wald SE)", "68% profile interval", "paper", "paper normalised");
+    for (std::size_t j = 0; j < fit.parameters.size(); ++j) {
+        const auto& p = fit.parameters[j];
+        std::printf("  %-4s %12.4g +- %-8.2g [%9.4g, %9.4g] %10.4g %18.4g\n", p.name.c_str(), p.value, p.standard_error, p.lower,
+                    p.upper, paper_values[j], paper_normalised[j]);
+    }
+    std::printf("  chi2/dof %.4g (%zu dof, p = %.3g), mass %.4g (paper %.4g), mean of the loaded part %.4g (paper %.4g)\n",
+                fit.goodness.reduced_chi_squared, fit.goodness.degrees_of_freedom, fit.goodness.p_value, fit.model.mass(),
+                paper.mass(), fit.model.mean(), paper.mean());
+}
 
 void write_histogram(csv_writer& out, int level, const crushprob::force_histogram& h) {
     for (const auto& b : h.bins)
@@ -45,11 +75,11 @@ int main(int argc, char** argv) {
         const std::string& nocrush = runs.nocrush;
         const std::string& crush = runs.crush;
         if (o.reuse_dir.empty()) {
-            std::ofstream(o.out_dir + "/eq3.json") << eq3_scene << "\n";
+            std::ofstream(o.out_dir + "/eq3.json") << eq3_scene() << "\n";
             std::ostringstream levels;
             levels << stress_levels[0] << ',' << stress_levels[1] << ',' << stress_levels[2];
             if (o.nocrush_dir.empty()) figures::run_dem(o, nocrush, "none", levels.str());
-            figures::run_dem(o, crush, "strength:" + o.out_dir + "/eq3.json", "");
+            if (!o.nocrush_only) figures::run_dem(o, crush, "strength:" + o.out_dir + "/eq3.json", "");
         }
         const std::string out = o.out_dir + "/";
 
@@ -93,17 +123,32 @@ int main(int argc, char** argv) {
             std::printf("kernel fit eq2: failed: %s\n", e.what());
         }
         const auto empirical = crushprob::tabulated_force<double>::from_samples(pooled, 40, 0.05);
+        const auto paper_eq1 = crushprob::paper::eq1_force();
+        const auto paper_eq2 = crushprob::paper::eq2_force();
         {
-            csv_writer fits(out + "fit_parameters.csv", "model,parameter,value,standard_error,chi2_per_dof,p_value");
-            if (eq1_fit)
-                for (const auto& p : eq1_fit->parameters)
-                    fits.row("eq1", p.name, p.value, p.standard_error, eq1_fit->goodness.reduced_chi_squared, eq1_fit->goodness.p_value);
-            if (tail_fit)
-                for (const auto& p : tail_fit->parameters)
-                    fits.row("eq2", p.name, p.value, p.standard_error, tail_fit->goodness.reduced_chi_squared, tail_fit->goodness.p_value);
+            // paper_value: the printed constant (Eq. 1's d as printed, mass 0.3998; see docs/reproduction.md).
+            csv_writer fits(out + "fit_parameters.csv",
+                            "model,parameter,value,standard_error,profile_lower,profile_upper,chi2_per_dof,p_value,paper_value");
+            if (eq1_fit) {
+                const double paper_values[] = {paper_eq1.a(), paper_eq1.b(), paper_eq1.c(), paper_eq1.d()};
+                for (std::size_t j = 0; j < eq1_fit->parameters.size(); ++j) {
+                    const auto& p = eq1_fit->parameters[j];
+                    fits.row("eq1", p.name, p.value, p.standard_error, p.lower, p.upper, eq1_fit->goodness.reduced_chi_squared,
+                             eq1_fit->goodness.p_value, paper_values[j]);
+                }
+                const auto& u = eq1_fit->unloaded_fraction;
+                fits.row("eq1", u.name, u.value, u.standard_error, u.lower, u.upper, eq1_fit->goodness.reduced_chi_squared,
+                         eq1_fit->goodness.p_value, NAN);
+            }
+            if (tail_fit) {
+                const double paper_values[] = {paper_eq2.alpha(), paper_eq2.beta()};
+                for (std::size_t j = 0; j < tail_fit->parameters.size(); ++j) {
+                    const auto& p = tail_fit->parameters[j];
+                    fits.row("eq2", p.name, p.value, p.standard_error, p.lower, p.upper, tail_fit->goodness.reduced_chi_squared,
+                             tail_fit->goodness.p_value, paper_values[j]);
+                }
+            }
         }
-        const auto paper_eq1 = crushprob::power_exponential_force<double>(2.6, 53, 15, 54);
-        const auto paper_eq2 = crushprob::exponential_tail_force<double>(247, 3.77, 2);
         {
             csv_writer curves(out + "fig2_fits.csv", "f,paper_eq1,paper_eq1_normalised,paper_eq2,kernel_eq1,kernel_eq2,empirical");
             const auto paper_eq1_normalised = paper_eq1.normalised();
@@ -113,18 +158,45 @@ int main(int argc, char** argv) {
                            empirical.pdf(f));
         }
 
+        std::printf("active grains: %zu\n", active);
+        if (eq1_fit) print_eq1_comparison(*eq1_fit, pooled.size());
+        if (tail_fit)
+            std::printf("kernel fit eq2: alpha %.4g +- %.2g (paper %.4g) beta %.4g +- %.2g (paper %.4g) (chi2/dof %.3g, mass above 2 %.4g,"
+                        " paper %.4g)\n", tail_fit->parameter("alpha").value, tail_fit->parameter("alpha").standard_error,
+                        paper_eq2.alpha(), tail_fit->parameter("beta").value, tail_fit->parameter("beta").standard_error,
+                        paper_eq2.beta(), tail_fit->goodness.reduced_chi_squared, tail_fit->model.mass(), paper_eq2.mass());
+        std::printf("kernel empirical pdf: mass above f=2 %.4g\n", empirical.survival(2.0));
+        figures::plot(out + "fig1.gp", figures::png_header(out + "fig1.png", "Fig. 1: pdf of normal contact force / mean") +
+            "set multiplot layout 1,2\nset xlabel 'f = F / mean F'\nset ylabel 'pdf'\n"
+            "plot for [k=1:3] '" + out + "fig1_contact_force_pdf.csv' using ($1==k?$2:1/0):3 with linespoints title sprintf('level %d',k)\n"
+            "set logscale y\nplot for [k=1:3] '" + out + "fig1_contact_force_pdf.csv' using ($1==k?$2:1/0):3 with linespoints title sprintf('level %d',k)\n"
+            "unset multiplot\n");
+        figures::plot(out + "fig2.gp", figures::png_header(out + "fig2.png", "Fig. 2: pdf of max normal force per particle / mean") +
+            "set multiplot layout 1,2\nset xlabel 'f = F_max / mean F_max'\nset ylabel 'pdf'\nset xrange [0:6]\n"
+            "plot for [k=1:3] '" + out + "fig2_max_force_pdf.csv' using ($1==k?$2:1/0):3 with points title sprintf('level %d',k), "
+            "'" + out + "fig2_fits.csv' using 1:3 with lines lw 2 title 'paper Eq. 1 (normalised)', '' using 1:5 with lines lw 2 title 'kernel fit, Eq. 1 form'\n"
+            "set logscale y\nset yrange [1e-5:2]\n"
+            "plot for [k=1:3] '" + out + "fig2_max_force_pdf.csv' using ($1==k?$2:1/0):3 with points title sprintf('level %d',k), "
+            "'" + out + "fig2_fits.csv' using 1:3 with lines lw 2 title 'paper Eq. 1 (normalised)', '' using 1:($4>0?$4:1/0) with lines lw 2 title 'paper Eq. 2', "
+            "'' using 1:5 with lines lw 2 title 'kernel Eq. 1 form', '' using 1:($6>0?$6:1/0) with lines lw 2 title 'kernel Eq. 2 form'\n"
+            "unset multiplot\n");
+        if (o.nocrush_only) {
+            std::printf("fig6: wrote CSV and PNG files into %s (no-crush part: Figs. 1, 2 and the fits)\n", o.out_dir.c_str());
+            return 0;
+        }
+
         // Fig. 3: the strengths drawn for the crushing run against Eq. 3.
         {
             const figures::table drawn(crush + "/strengths.csv");
             auto strengths = drawn.column("strength_N");
             csv_writer fig3(out + "fig3_strengths.csv", "phi_N,density_drawn,standard_error,eq3");
             const int bins = 24;
-            const double width = (640.0 - 160.0) / bins;
+            const double lowest = eq3().lower(), width = (eq3().upper() - lowest) / bins;
             std::vector<double> counts(bins, 0);
-            for (double phi : strengths) counts[std::min(bins - 1, int((phi - 160) / width))] += 1;
+            for (double phi : strengths) counts[std::clamp(int((phi - lowest) / width), 0, bins - 1)] += 1;
             const double n = double(strengths.size());
             for (int b = 0; b < bins; ++b) {
-                const double centre = 160 + (b + 0.5) * width;
+                const double centre = lowest + (b + 0.5) * width;
                 fig3.row(centre, counts[b] / (n * width), std::sqrt(counts[b]) / (n * width), eq3().pdf(centre));
             }
         }
@@ -159,15 +231,6 @@ int main(int argc, char** argv) {
         series.write_simulation(out + "fig6_simulation.csv");
         const auto agreed = figures::compare_with_prediction(
             series, n_active, [&](double f) { return crush_probability(kernel_empirical, f, tolerance).value; });
-        std::printf("active grains: %zu\n", active);
-        if (eq1_fit)
-            std::printf("kernel fit eq1: a %.4g b %.4g c %.4g d %.4g (chi2/dof %.3g, mass %.4g, mean %.4g)\n", eq1_fit->model.a(),
-                        eq1_fit->model.b(), eq1_fit->model.c(), eq1_fit->model.d(), eq1_fit->goodness.reduced_chi_squared,
-                        eq1_fit->model.mass(), eq1_fit->model.mean());
-        if (tail_fit)
-            std::printf("kernel fit eq2: alpha %.4g beta %.4g (chi2/dof %.3g, mass above 2 %.4g)\n", tail_fit->model.alpha(),
-                        tail_fit->model.beta(), tail_fit->goodness.reduced_chi_squared, tail_fit->model.mass());
-        std::printf("kernel empirical pdf: mass above f=2 %.4g\n", empirical.survival(2.0));
         std::printf("first crush: F_mean %.4g N at strain %.4g\n", agreed.first_crush_force, agreed.first_crush_strain);
         std::printf("onset predicted (N P = 1, N = %zu): paper eq7 %.4g N, paper eq8 %.4g N, kernel empirical %.4g N\n", active,
                     crushprob::onset_mean_force(eq7, n_active), crushprob::onset_mean_force(eq8, n_active),
@@ -175,20 +238,6 @@ int main(int argc, char** argv) {
         std::printf("simulation inside the binomial band of the kernel prediction up to F_mean %.4g N\n", agreed.agree_until);
 
         // PNGs.
-        figures::plot(out + "fig1.gp", figures::png_header(out + "fig1.png", "Fig. 1: pdf of normal contact force / mean") +
-            "set multiplot layout 1,2\nset xlabel 'f = F / mean F'\nset ylabel 'pdf'\n"
-            "plot for [k=1:3] '" + out + "fig1_contact_force_pdf.csv' using ($1==k?$2:1/0):3 with linespoints title sprintf('level %d',k)\n"
-            "set logscale y\nplot for [k=1:3] '" + out + "fig1_contact_force_pdf.csv' using ($1==k?$2:1/0):3 with linespoints title sprintf('level %d',k)\n"
-            "unset multiplot\n");
-        figures::plot(out + "fig2.gp", figures::png_header(out + "fig2.png", "Fig. 2: pdf of max normal force per particle / mean") +
-            "set multiplot layout 1,2\nset xlabel 'f = F_max / mean F_max'\nset ylabel 'pdf'\nset xrange [0:6]\n"
-            "plot for [k=1:3] '" + out + "fig2_max_force_pdf.csv' using ($1==k?$2:1/0):3 with points title sprintf('level %d',k), "
-            "'" + out + "fig2_fits.csv' using 1:3 with lines lw 2 title 'paper Eq. 1 (normalised)', '' using 1:5 with lines lw 2 title 'kernel fit, Eq. 1 form'\n"
-            "set logscale y\nset yrange [1e-5:2]\n"
-            "plot for [k=1:3] '" + out + "fig2_max_force_pdf.csv' using ($1==k?$2:1/0):3 with points title sprintf('level %d',k), "
-            "'" + out + "fig2_fits.csv' using 1:3 with lines lw 2 title 'paper Eq. 1 (normalised)', '' using 1:($4>0?$4:1/0) with lines lw 2 title 'paper Eq. 2', "
-            "'' using 1:5 with lines lw 2 title 'kernel Eq. 1 form', '' using 1:($6>0?$6:1/0) with lines lw 2 title 'kernel Eq. 2 form'\n"
-            "unset multiplot\n");
         figures::plot(out + "fig3.gp", figures::png_header(out + "fig3.png", "Fig. 3: strengths drawn vs Eq. 3", 700, 500) +
             "set xlabel 'strength [N]'\nset ylabel 'pdf [1/N]'\n"
             "plot '" + out + "fig3_strengths.csv' using 1:2:3 with yerrorbars title 'drawn', '' using 1:4 with lines lw 2 title 'Eq. 3'\n");

@@ -14,6 +14,7 @@
 #include <crushprob/crushprob.hpp>
 #include <crushprob/fit/force_fits.hpp>
 #include <crushprob/fit/histogram.hpp>
+#include <crushprob/paper.hpp>
 
 #include <algorithm>
 #include <optional>
@@ -21,9 +22,18 @@
 namespace {
 
 using figures::csv_writer;
-constexpr double sigma_crush = 40e6;  // Pa, the paper's characteristic stress
-constexpr double r_min = 1e-3, r_max = 2e-3;
+const auto paper_strength = crushprob::paper::eq14_strength();  // Eq. 14: 40 MPa characteristic stress
+const auto paper_radii = crushprob::paper::dem_radii();         // Section 2: radii uniform in [1, 2] mm
+const double r_min = paper_radii.radius_min(), r_max = paper_radii.radius_max();
 constexpr int radius_bins = 5;
+
+/// The kernel's --crush argument for Eq. 14's characteristic stress, in digits that round-trip.
+std::string characteristic_stress_argument() {
+    std::ostringstream text;
+    text.precision(17);
+    text << "stress:" << paper_strength.sigma();
+    return text.str();
+}
 
 }  // namespace
 
@@ -38,7 +48,7 @@ int main(int argc, char** argv) {
         const std::string& crush = runs.crush;
         if (o.reuse_dir.empty()) {
             if (o.nocrush_dir.empty()) figures::run_dem(o, nocrush, "none", "2e6,4e6,8e6");
-            figures::run_dem(o, crush, "stress:40e6", "");
+            if (!o.nocrush_only) figures::run_dem(o, crush, characteristic_stress_argument(), "");
         }
         const std::string out = o.out_dir + "/";
 
@@ -79,7 +89,7 @@ int main(int argc, char** argv) {
         const auto histogram = crushprob::make_force_radius_histogram(pooled_f, pooled_r, binning);
         // On a sample too small for Eq. 11's six parameters the fit fails: say so, and
         // predict with the paper's G instead so the other curves are still drawn.
-        const auto paper_g_for_fit = crushprob::two_regime_force<double>(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9);
+        const auto paper_g = crushprob::paper::eq11_force();
         std::optional<crushprob::force_fit_result<crushprob::two_regime_force<double>>> fitted;
         try {
             fitted = crushprob::fit_two_regime(histogram);
@@ -87,10 +97,9 @@ int main(int argc, char** argv) {
             std::printf("kernel fit eq11: failed: %s (the kernel curves use the paper's G)\n", e.what());
         }
         struct { crushprob::two_regime_force<double> model; std::vector<crushprob::fitted_parameter> parameters;
-                 crushprob::goodness_of_fit goodness; } g_fit{fitted ? fitted->model : paper_g_for_fit,
+                 crushprob::goodness_of_fit goodness; } g_fit{fitted ? fitted->model : paper_g,
                                                                fitted ? fitted->parameters : std::vector<crushprob::fitted_parameter>{},
                                                                fitted ? fitted->goodness : crushprob::goodness_of_fit{}};
-        const auto paper_g = crushprob::two_regime_force<double>(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9);
         {
             csv_writer fig8(out + "fig8_pdf_by_radius.csv", "radius_index,f,joint_density,standard_error,count,kernel_fit,paper_eq11");
             for (std::size_t row = 0; row < histogram.rows(); ++row)
@@ -100,16 +109,44 @@ int main(int argc, char** argv) {
                     fig8.row(index, c.force_bin.centre, c.force_bin.density, c.force_bin.standard_error, c.force_bin.count,
                              g_fit.model.pdf(c.force_bin.centre, index), paper_g.pdf(c.force_bin.centre, index));
                 }
-            csv_writer fits(out + "fit_parameters.csv", "model,parameter,value,standard_error,chi2_per_dof,p_value");
-            for (const auto& p : g_fit.parameters)
-                fits.row("eq11", p.name, p.value, p.standard_error, g_fit.goodness.reduced_chi_squared, g_fit.goodness.p_value);
+            csv_writer fits(out + "fit_parameters.csv",
+                            "model,parameter,value,standard_error,profile_lower,profile_upper,chi2_per_dof,p_value,paper_value");
+            const double paper_values[] = {paper_g.A1(), paper_g.mu(), paper_g.sigma(), paper_g.A2(), paper_g.B2(), paper_g.theta_deg()};
+            for (std::size_t j = 0; j < g_fit.parameters.size(); ++j) {
+                const auto& p = g_fit.parameters[j];
+                fits.row("eq11", p.name, p.value, p.standard_error, p.lower, p.upper, g_fit.goodness.reduced_chi_squared,
+                         g_fit.goodness.p_value, paper_values[j]);
+            }
+        }
+
+        std::printf("active grains: %zu\n", active);
+        if (fitted) {
+            const double paper_values[] = {paper_g.A1(), paper_g.mu(), paper_g.sigma(), paper_g.A2(), paper_g.B2(), paper_g.theta_deg()};
+            std::printf("kernel fit eq11 (%zu pooled samples, u_break %.3g held fixed):\n", pooled_f.size(), paper_g.u_break());
+            std::printf("  %-9s %22s %10s\n", "", "kernel (+- SE)", "paper");
+            for (std::size_t j = 0; j < g_fit.parameters.size(); ++j)
+                std::printf("  %-9s %12.4g +- %-8.2g %10.4g\n", g_fit.parameters[j].name.c_str(), g_fit.parameters[j].value,
+                            g_fit.parameters[j].standard_error, paper_values[j]);
+            std::printf("  chi2/dof %.4g (%zu dof, p = %.3g)\n", g_fit.goodness.reduced_chi_squared,
+                        g_fit.goodness.degrees_of_freedom, g_fit.goodness.p_value);
+        }
+        figures::plot(out + "fig7.gp", figures::png_header(out + "fig7.png", "Fig. 7: mean max force per radius bin / overall mean", 700, 500) +
+            "set xlabel 'radius [mm]'\nset ylabel 'mean f in the bin'\nset key top left\n"
+            "plot for [k=1:3] '" + out + "fig7_mean_force_by_radius.csv' using ($1==k?$2:1/0):3:4 with yerrorlines title sprintf('level %d',k)\n");
+        figures::plot(out + "fig8.gp", figures::png_header(out + "fig8.png", "Fig. 8: pdf of max force by radius index, data (points) and kernel fit (lines)", 900, 600) +
+            "set xlabel 'f'\nset ylabel 'pdf'\nset logscale y\nset yrange [1e-4:3]\n"
+            "plot for [i=0:4] '" + out + "fig8_pdf_by_radius.csv' using (abs($1-(i+0.5)/5)<1e-9 && $5>0 ? $2 : 1/0):3 with points pt 7 lc i+1 title sprintf('I_R = %.1f', (i+0.5)/5), "
+            "for [i=0:4] '' using (abs($1-(i+0.5)/5)<1e-9 ? $2 : 1/0):6 with lines lc i+1 notitle\n");
+        if (o.nocrush_only) {
+            std::printf("fig9: wrote CSV and PNG files into %s (no-crush part: Figs. 7, 8 and the fit)\n", o.out_dir.c_str());
+            return 0;
         }
 
         // Figs. 5 and 9.
         const figures::crush_series series(crush);
         series.write_crush_rate(out + "fig5_stress_crush_rate.csv");
-        const crushprob::characteristic_stress_strength<double> strength(sigma_crush);
-        const crushprob::uniform_radius<double> radii(r_min, r_max);
+        const auto& strength = paper_strength;
+        const auto& radii = paper_radii;
         const auto paper_scene = crushprob::make_scene(paper_g, strength, radii);
         const auto paper_normalised_scene = crushprob::make_scene(paper_g.normalised(), strength, radii);
         const auto kernel_scene = crushprob::make_scene(g_fit.model, strength, radii);
@@ -152,10 +189,6 @@ int main(int argc, char** argv) {
 
         const auto agreed = figures::compare_with_prediction(
             series, n_active, [&](double f) { return crush_probability(kernel_scene, f).value; });
-        std::printf("active grains: %zu\n", active);
-        std::printf("kernel fit eq11:");
-        for (const auto& p : g_fit.parameters) std::printf(" %s %.4g(%.2g)", p.name.c_str(), p.value, p.standard_error);
-        std::printf("  chi2/dof %.3g\n", g_fit.goodness.reduced_chi_squared);
         std::printf("first crush: F_mean %.4g N at strain %.4g\n", agreed.first_crush_force, agreed.first_crush_strain);
         std::printf("onset predicted (N P = 1, N = %zu): paper eq15 %.4g N, kernel eq15 %.4g N\n", active,
                     crushprob::onset_mean_force(paper_scene, n_active), crushprob::onset_mean_force(kernel_scene, n_active));
@@ -164,13 +197,6 @@ int main(int argc, char** argv) {
         figures::plot(out + "fig5.gp", figures::png_header(out + "fig5.png", "Fig. 5: axial stress and crush rate (strength a function of size)", 900, 500) +
             "set xlabel 'axial strain'\nset ylabel 'axial stress [MPa]'\nset y2label 'crushes per unit strain'\nset y2tics\nset ytics nomirror\n"
             "plot '" + out + "fig5_stress_crush_rate.csv' using 1:($2/1e6) with lines lw 2 title 'axial stress', '' using 1:3 axes x1y2 with impulses title 'crush rate'\n");
-        figures::plot(out + "fig7.gp", figures::png_header(out + "fig7.png", "Fig. 7: mean max force per radius bin / overall mean", 700, 500) +
-            "set xlabel 'radius [mm]'\nset ylabel 'mean f in the bin'\nset key top left\n"
-            "plot for [k=1:3] '" + out + "fig7_mean_force_by_radius.csv' using ($1==k?$2:1/0):3:4 with yerrorlines title sprintf('level %d',k)\n");
-        figures::plot(out + "fig8.gp", figures::png_header(out + "fig8.png", "Fig. 8: pdf of max force by radius index, data (points) and kernel fit (lines)", 900, 600) +
-            "set xlabel 'f'\nset ylabel 'pdf'\nset logscale y\nset yrange [1e-4:3]\n"
-            "plot for [i=0:4] '" + out + "fig8_pdf_by_radius.csv' using (abs($1-(i+0.5)/5)<1e-9 && $5>0 ? $2 : 1/0):3 with points pt 7 lc i+1 title sprintf('I_R = %.1f', (i+0.5)/5), "
-            "for [i=0:4] '' using (abs($1-(i+0.5)/5)<1e-9 ? $2 : 1/0):6 with lines lc i+1 notitle\n");
         figures::plot(out + "fig9.gp", figures::png_header(out + "fig9.png", "Fig. 9: probability of one crush vs mean max force (Eq. 15)", 900, 600) +
             "set xlabel 'mean maximum particle force [N]'\nset ylabel 'probability of one crush'\nset key top left\nset xrange [0:250]\nset yrange [0:*]\n"
             "plot '" + out + "fig9_probability.csv' using 1:5:6 with filledcurves fs transparent solid 0.2 noborder title 'binomial band (kernel fit)', "

@@ -35,6 +35,7 @@ struct options {
     std::string dem_binary;
     std::string reuse_dir;   // a finished no-crush/crush pair to analyse instead of simulating
     std::string nocrush_dir; // a finished no-crush run to share (fig9 reuses fig6's)
+    bool nocrush_only = false; // analyse the no-crush run alone: no crushing simulation, no Figs. of crushing
     double strain_max = 0.08;
     int threads = 2;
 };
@@ -48,6 +49,8 @@ inline void add_common_options(CLI::App& app, options& o, const std::string& def
     app.add_option("--dem", o.dem_binary, "path of crushprob-dem (default: beside this program's build)");
     app.add_option("--reuse", o.reuse_dir, "analyse the runs already in DIR/nocrush and DIR/crush instead of simulating");
     app.add_option("--nocrush", o.nocrush_dir, "reuse this finished no-crush run directory");
+    app.add_flag("--nocrush-only", o.nocrush_only,
+                 "only the no-crush part (force pdfs and their fits); with --nocrush or --reuse it simulates nothing");
     app.add_option("--strain-max", o.strain_max, "axial strain at which the simulations stop")->capture_default_str();
     app.add_option("--threads", o.threads, "OpenMP threads of the DEM kernel")->capture_default_str();
 }

@@ -14,8 +14,12 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/tools/roots.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <optional>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -63,6 +67,104 @@ TEST(PowerExponentialFit, RecoversEq1FromItsOwnSamples) {
     EXPECT_GT(fit.goodness.p_value, 0.001);
     EXPECT_EQ(fit.goodness.degrees_of_freedom, h.bins.size() - 4);
     EXPECT_EQ(fit.covariance.rows(), 4);
+}
+
+namespace {
+
+/// A DEM-like sample: a fraction p0 of unloaded grains at f = 0 exactly (rattlers), the rest
+/// drawn from Eq. 1 normalised.
+std::vector<double> draw_with_unloaded(double a, double b, double c, double p0, std::size_t count, std::uint64_t seed) {
+    std::vector<double> f = draw_power_exponential(a, b, c, count, seed);
+    std::mt19937_64 engine(seed ^ 0x9e3779b97f4a7c15ULL);
+    std::bernoulli_distribution unloaded(p0);
+    for (double& x : f)
+        if (unloaded(engine)) x = 0;
+    return f;
+}
+
+/// fig6's binning of the pooled, already normalised samples.
+crushprob::histogram_options figure_binning() {
+    crushprob::histogram_options options = unit_normalisation();
+    options.body_bins = 25;
+    options.tail_bins = 10;
+    return options;
+}
+
+struct eq1_truth {
+    double a, b, c, p0;
+    /// d of the fitted model: Eq. 1 normalised, scaled to the loaded share 1 − p0.
+    double d() const { return crushprob::power_exponential_force<double>(a, b, c, 0).normalised().d() - std::log(1 - p0); }
+};
+
+/// Fits `repeats` samples of `count` and checks that every fit converges and that the truth
+/// lies inside each parameter's profile-likelihood interval stretched threefold (≈ 3σ on each
+/// side, asymmetric as the interval is), and that the 68.3 % intervals cover the truth about
+/// 68 % of the time (honest errors). Wald errors are not the criterion: a, b and d lie on a
+/// curved ridge, and their estimates are skewed at these sample sizes (docs/fitting.md).
+void expect_recovery_over_seeds(const eq1_truth& truth, std::size_t count, int repeats, std::uint64_t first_seed) {
+    int covered = 0, intervals = 0;
+    for (int r = 0; r < repeats; ++r) {
+        const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(r);
+        const auto h = crushprob::make_force_histogram(draw_with_unloaded(truth.a, truth.b, truth.c, truth.p0, count, seed),
+                                                       figure_binning());
+        std::optional<crushprob::force_fit_result<crushprob::power_exponential_force<double>>> result;
+        ASSERT_NO_THROW(result.emplace(crushprob::fit_power_exponential(h))) << "seed " << seed;
+        const auto& fit = *result;
+        const double truths[] = {truth.a, truth.b, truth.c, truth.d()};
+        for (std::size_t j = 0; j < 4; ++j) {
+            const auto& p = fit.parameters[j];
+            ASSERT_FALSE(std::isnan(p.lower) || std::isnan(p.upper)) << p.name << ", seed " << seed;
+            EXPECT_LT(p.lower, p.value) << p.name;
+            EXPECT_GT(p.upper, p.value) << p.name;
+            EXPECT_GT(truths[j], p.value - 3 * (p.value - p.lower)) << p.name << " = " << p.value << " [" << p.lower << ", "
+                                                                    << p.upper << "], truth " << truths[j] << ", seed " << seed;
+            EXPECT_LT(truths[j], p.value + 3 * (p.upper - p.value)) << p.name << " = " << p.value << " [" << p.lower << ", "
+                                                                    << p.upper << "], truth " << truths[j] << ", seed " << seed;
+            covered += truths[j] >= p.lower && truths[j] <= p.upper;
+            ++intervals;
+        }
+        if (truth.p0 > 0) {
+            expect_within_three_errors(fit.unloaded_fraction, truth.p0);
+            EXPECT_EQ(fit.unloaded_count, static_cast<std::size_t>(std::count(h.samples.begin(), h.samples.end(), 0.0)));
+        } else {
+            EXPECT_EQ(fit.unloaded_count, 0u);
+        }
+        EXPECT_NEAR(fit.model.mass(), 1 - fit.unloaded_fraction.value, 0.02);
+        EXPECT_GT(fit.goodness.p_value, 1e-4);
+    }
+    // 68.3 % nominal; the bounds are about ±3 binomial standard deviations for 80 intervals.
+    const double coverage = double(covered) / intervals;
+    EXPECT_GT(coverage, 0.52) << covered << " of " << intervals;
+    EXPECT_LT(coverage, 0.84) << covered << " of " << intervals;
+}
+
+}  // namespace
+
+// The kernel's 2000-sphere run pools about 3500 active grains over three stress levels; its
+// paper-scale run has 14 % of them unloaded (f = 0 exactly) at 2 MPa, and the loaded rest has
+// mean 1.16, variance 0.51, skewness 0.72: Eq. 1 with a ≈ 0.82, b ≈ 6.7, c ≈ 3.9. Before the
+// unloaded grains were set aside, their spike at f = 0 dragged the fit to a near-Gaussian with
+// its mode at 0 and b → ∞, where it stalled (fig6 at 2000 spheres, issue 5).
+TEST(PowerExponentialFit, RecoversEq1NearTheKernelsParametersWithUnloadedGrains) {
+    expect_recovery_over_seeds({0.82, 6.7, 3.9, 0.14}, 3500, 20, 100);
+}
+
+TEST(PowerExponentialFit, RecoversEq1NearThePapersParametersAtThePapersSampleSize) {
+    // 8943 spheres, about 6600 active grains per level, three levels pooled.
+    expect_recovery_over_seeds({2.6, 53, 15, 0.05}, 20000, 10, 300);
+}
+
+TEST(PowerExponentialFit, WithoutSettingUnloadedGrainsAsideTheSpikeAtZeroFails) {
+    // The spike at f = 0 is no density: fitted as one, Eq. 1 either fails or fits badly.
+    const auto h = crushprob::make_force_histogram(draw_with_unloaded(0.82, 6.7, 3.9, 0.14, 3500, 400), figure_binning());
+    crushprob::power_exponential_fit_options options;
+    options.separate_unloaded = false;
+    try {
+        const auto fit = crushprob::fit_power_exponential(h, options);
+        EXPECT_LT(fit.goodness.p_value, 1e-6) << "a spike at zero fitted as a density";
+    } catch (const crushprob::fit_failed& failure) {
+        EXPECT_NE(std::string(failure.what()).find("fit_power_exponential"), std::string::npos);
+    }
 }
 
 TEST(PowerExponentialFit, NormalisingBySampleMeanRescalesTheParameters) {

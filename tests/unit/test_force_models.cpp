@@ -4,6 +4,7 @@
 #include <crushprob/force/exponential_tail.hpp>
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/paper.hpp>
 
 #include <crushprob_test_support.hpp>
 
@@ -21,14 +22,13 @@ using crushprob_test::throws_naming;
 
 namespace {
 
+// The paper's printed models (crushprob/paper.hpp; test_paper checks their constants).
 template <class Real>
-crushprob::power_exponential_force<Real> eq1() { return {Real(2.6), Real(53), Real(15), Real(54)}; }
+crushprob::power_exponential_force<Real> eq1() { return crushprob::paper::eq1_force<Real>(); }
 template <class Real>
-crushprob::exponential_tail_force<Real> eq2() { return {Real(247), Real(3.77), Real(2)}; }
+crushprob::exponential_tail_force<Real> eq2() { return crushprob::paper::eq2_force<Real>(); }
 template <class Real>
-crushprob::two_regime_force<Real> eq11() {
-    return {Real(0.74), Real(0.40), Real(0.34), Real(20.3), Real(-4.67), Real(-41.6), Real(0.9)};
-}
+crushprob::two_regime_force<Real> eq11() { return crushprob::paper::eq11_force<Real>(); }
 
 const double not_a_number = std::numeric_limits<double>::quiet_NaN();
 const double infinity = std::numeric_limits<double>::infinity();

@@ -13,12 +13,14 @@
 #include <crushprob/force/exponential_tail.hpp>
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/paper.hpp>
 
 #include <Eigen/Dense>
 
 #include <boost/math/constants/constants.hpp>
 #include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/special_functions/gamma.hpp>
+#include <boost/math/tools/roots.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +29,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace crushprob {
@@ -47,6 +51,12 @@ struct force_fit_result {
     least_squares_result least_squares;
     /// Reweighting passes used.
     std::size_t passes = 0;
+    /// Samples at f = 0 exactly (grains without a contact) that the fit set aside as a point
+    /// mass (Eqs. 1 and 11 with force_fit_options::separate_unloaded; 0 otherwise).
+    std::size_t unloaded_count = 0;
+    /// unloaded_count / N with its binomial standard error. The fitted model then has mass
+    /// 1 − unloaded_fraction, so its S(x) for x > 0 is that of all N samples.
+    fitted_parameter unloaded_fraction{"unloaded_fraction", 0, 0};
 
     /// The parameter called `name`. \throws invalid_parameter for an unknown name
     const fitted_parameter& parameter(const std::string& name) const {
@@ -58,8 +68,15 @@ struct force_fit_result {
 
 /// Options of fit_power_exponential.
 struct power_exponential_fit_options : force_fit_options {
-    /// Starting point; by default a shifted gamma matched to the samples' mean, variance and skewness.
+    /// Starting point; by default a shifted gamma matched to the loaded samples' mean, variance and skewness.
     std::optional<power_exponential_force<double>> initial_guess;
+    /// Compute profile-likelihood intervals of a, b, c and d (fitted_parameter::lower, upper).
+    /// Their Wald standard errors describe a, b and d poorly: these lie on a curved ridge, and at
+    /// a few thousand samples b's estimate is skewed (from 23 to 190 for b = 53 at N = 3500).
+    bool profile_intervals = true;
+    /// Rise of χ² that bounds the profile intervals, before the same χ²/dof scaling as the
+    /// covariance (least_squares.scaling): 1 gives 68.3 %, 4 gives 95.4 %, 9 gives 99.7 %.
+    double profile_delta_chi_squared = 1;
 };
 
 /// Options of fit_exponential_tail.
@@ -77,6 +94,15 @@ struct two_regime_fit_options : force_fit_options {
 };
 
 namespace detail {
+
+/// Stores the count of unloaded samples set aside and their fraction with its binomial error.
+template <class Model>
+void record_unloaded(force_fit_result<Model>& result, std::size_t unloaded, double samples) {
+    const double share = static_cast<double>(unloaded) / samples;
+    result.unloaded_count = unloaded;
+    result.unloaded_fraction.value = share;
+    result.unloaded_fraction.standard_error = std::sqrt(share * (1 - share) / samples);
+}
 
 /// ln g of Eq. 1 in the fitting parametrisation θ = (m, ln s, ln κ, ln K): mode m, width s
 /// (1/√curvature of ln g at the mode), skewness κ = 1/√b and peak density K:
@@ -112,6 +138,138 @@ inline Eigen::VectorXd power_exponential_internal(const power_exponential_force<
     theta << m, std::log(s), std::log(kappa), 0.0;
     theta[3] = g.b() * std::log(peak_shift) - g.c() * m - g.d();
     return theta;
+}
+
+/// θ of Eq. 1 with natural parameter `which` (0 a, 1 b, 2 c, 3 d) set to exp(t) for b and c
+/// (which must stay positive) or to t for a and d, and the three remaining internal
+/// coordinates `rest`, chosen so that the map is explicit:
+///   a: rest = (ln s, ln κ, ln K), m = s/κ − a;      b: rest = (m, ln s, ln K), ln κ = −ln(b)/2;
+///   c: rest = (m, ln κ, ln K), ln s = −ln κ − ln c;  d: rest = (m, ln s, ln κ), ln K = b ln(s/κ) − c m − d.
+inline Eigen::VectorXd power_exponential_pinned(int which, double t, const Eigen::VectorXd& rest) {
+    Eigen::VectorXd theta(4);
+    switch (which) {
+        case 0: theta << std::exp(rest[0] - rest[1]) - t, rest[0], rest[1], rest[2]; break;
+        case 1: theta << rest[0], rest[1], -t / 2, rest[2]; break;
+        case 2: theta << rest[0], -rest[1] - t, rest[1], rest[2]; break;
+        default: {
+            const double kappa = std::exp(rest[2]), s = std::exp(rest[1]);
+            theta << rest[0], rest[1], rest[2], std::log(s / kappa) / (kappa * kappa) - rest[0] / (kappa * s) - t;
+        }
+    }
+    return theta;
+}
+
+/// The coordinates (t, rest) of power_exponential_pinned at θ.
+inline std::pair<double, Eigen::VectorXd> power_exponential_unpinned(int which, const Eigen::VectorXd& theta) {
+    const Eigen::VectorXd natural = power_exponential_natural(theta);
+    Eigen::VectorXd rest(3);
+    switch (which) {
+        case 0: rest << theta[1], theta[2], theta[3]; return {natural[0], rest};
+        case 1: rest << theta[0], theta[1], theta[3]; return {std::log(natural[1]), rest};
+        case 2: rest << theta[0], theta[2], theta[3]; return {std::log(natural[2]), rest};
+        default: rest << theta[0], theta[1], theta[2]; return {natural[3], rest};
+    }
+}
+
+/// Profile-likelihood interval of Eq. 1's natural parameter `which`: the t on either side of
+/// the optimum where min over the rest of χ²(θ(t, rest)) first exceeds χ²_min + delta,
+/// bracketed by doubling steps from the Wald error and refined by TOMS 748. `chi2(θ)` is the
+/// weighted χ² of the final pass (non-finite outside the domain). A side that cannot be
+/// determined (a profile fit fails first) is NaN; one where χ² never rises enough is ±∞;
+/// a at its edge 0 bounds a's lower side.
+template <class ResidualsAt>
+std::pair<double, double> power_exponential_profile(int which, ResidualsAt residuals_at, const Eigen::VectorXd& optimum,
+                                                    const Eigen::MatrixXd& covariance, double delta, double wald_error,
+                                                    const least_squares_options& options) {
+    const auto [t_hat, rest_hat] = power_exponential_unpinned(which, optimum);
+    // Along the profile the optimum moves, to first order, along C ∇t / (∇tᵀ C ∇t) per unit of t:
+    // the start of each pinned fit, far better than the last one where the ridge curves.
+    Eigen::VectorXd gradient(4);
+    for (Eigen::Index j = 0; j < 4; ++j) {
+        const double h = 1e-6 * std::max(std::abs(optimum[j]), 1.0);
+        Eigen::VectorXd up = optimum, down = optimum;
+        up[j] += h;
+        down[j] -= h;
+        gradient[j] = (power_exponential_unpinned(which, up).first - power_exponential_unpinned(which, down).first) / (2 * h);
+    }
+    const Eigen::VectorXd slope = covariance * gradient / gradient.dot(covariance * gradient);
+    Eigen::VectorXd r;
+    residuals_at(optimum, r);
+    const double chi2_min = r.squaredNorm();
+    const bool logarithmic = which == 1 || which == 2;
+    const double value_hat = logarithmic ? std::exp(t_hat) : t_hat;
+    double step = logarithmic ? wald_error / value_hat : wald_error;
+    if (!(step > 0) || !std::isfinite(step)) step = 1e-3 * std::max(std::abs(t_hat), 1.0);
+    struct failed_profile {};
+    Eigen::VectorXd rest = rest_hat;
+    // The rise of the profiled χ² above the optimum at t, less delta.
+    auto excess = [&](double t) {
+        auto pinned = [&](const Eigen::VectorXd& q, Eigen::VectorXd& out) { residuals_at(power_exponential_pinned(which, t, q), out); };
+        // A stationary point where some direction is flat (rank-deficient, as towards the Gaussian
+        // limit) is still a minimum over the rest: its χ² counts.
+        auto usable = [](const least_squares_result& r) { return r.converged() || r.status == fit_status::rank_deficient; };
+        // Two starts, the lower minimum wins: the linear prediction and the last point profiled
+        // (where the ridge curves away from the prediction, one of them can land on a worse local minimum).
+        least_squares_result fit = fit_least_squares(pinned, rest, options);
+        if (slope.allFinite()) {
+            const least_squares_result predicted =
+                fit_least_squares(pinned, power_exponential_unpinned(which, optimum + slope * (t - t_hat)).second, options);
+            if (usable(predicted) && (!usable(fit) || predicted.chi_squared < fit.chi_squared)) fit = predicted;
+        }
+        if (!usable(fit)) throw failed_profile{};
+        rest = fit.last_iterate;
+        return fit.chi_squared - chi2_min - delta;
+    };
+    auto side = [&](double direction) {
+        rest = rest_hat;
+        double inside = t_hat, outside = t_hat;
+        try {
+            for (int doubling = 0;; ++doubling) {
+                outside = t_hat + direction * step * std::ldexp(1.0, doubling);
+                // χ² still below the bound a factor e^30 away in b or c, or 2^30 Wald errors away:
+                // unbounded at this level.
+                if ((logarithmic && std::abs(outside - t_hat) > 30) || doubling > 30)
+                    return direction * std::numeric_limits<double>::infinity();
+                if (which == 0 && outside < 0) {  // a ≥ 0 is Eq. 1's domain: its edge may bound the interval
+                    if (excess(0.0) < 0) return 0.0;
+                    outside = 0;
+                    break;
+                }
+                bool beyond = false;
+                try {
+                    beyond = excess(outside) > 0;
+                } catch (const failed_profile&) {
+                    // A pinned fit far out on the ridge can fail: close in on it by halving.
+                    double failed = outside;
+                    for (int halving = 0; halving < 12 && !beyond; ++halving) {
+                        const double middle = (inside + failed) / 2;
+                        try {
+                            if (excess(middle) > 0) { outside = middle; beyond = true; }
+                            else inside = middle;
+                        } catch (const failed_profile&) {
+                            failed = middle;
+                        }
+                    }
+                    if (!beyond) throw;
+                }
+                if (beyond) break;
+                inside = outside;
+            }
+            std::uintmax_t iterations = 60;
+            const double tolerance = 1e-4 * step;
+            const auto root = boost::math::tools::toms748_solve(excess, std::min(inside, outside), std::max(inside, outside),
+                                                                [&](double lo, double hi) { return hi - lo <= tolerance; },
+                                                                iterations);
+            const double t = (root.first + root.second) / 2;
+            return logarithmic ? std::exp(t) : t;
+        } catch (const failed_profile&) {
+            return std::numeric_limits<double>::quiet_NaN();
+        }
+    };
+    const double lower = side(-1), upper = side(+1);
+    // b and c were profiled in ln: an unbounded lower side is 0.
+    if (logarithmic && std::isinf(lower)) return {0.0, upper};
+    return {lower, upper};
 }
 
 /// A shifted gamma, f + a ~ Γ(b+1, c), matched to the first three moments.
@@ -194,13 +352,24 @@ inline force_fit_result<power_exponential_force<double>> fit_power_exponential(
     const force_histogram& histogram, const power_exponential_fit_options& options = {}) {
     const char* context = "fit_power_exponential";
     detail::require_count(context, "histogram.bins", histogram.bins.size(), 5);
+    // Unloaded grains (f = 0 exactly) are a point mass, not part of the density: set aside.
+    std::vector<double> loaded;
+    for (double f : histogram.samples)
+        if (!options.separate_unloaded || f > 0) loaded.push_back(f);
+    const std::size_t unloaded = histogram.sample_count() - loaded.size();
     // Ten samples per parameter: fewer cannot pin down a skewness, the weakest of the four.
-    detail::require_count(context, "histogram samples", histogram.sample_count(), 40);
-    const power_exponential_force<double> start =
-        options.initial_guess ? *options.initial_guess : detail::power_exponential_from_moments(histogram.samples);
-    const Eigen::VectorXd initial = detail::power_exponential_internal(start);
-    const std::vector<double> counts = detail::bin_counts(histogram.bins, 0, histogram.bins.size());
+    detail::require_count(context, options.separate_unloaded ? "histogram samples with f > 0" : "histogram samples",
+                          loaded.size(), 40);
     const double n = static_cast<double>(histogram.sample_count());
+    const double loaded_share = static_cast<double>(loaded.size()) / n;
+    power_exponential_force<double> start = options.initial_guess ? *options.initial_guess
+                                                                   : detail::power_exponential_from_moments(loaded);
+    // The moment start has mass ≈ 1; the loaded grains hold only loaded_share of the N samples.
+    if (!options.initial_guess && unloaded > 0)
+        start = power_exponential_force<double>(start.a(), start.b(), start.c(), start.d() - std::log(loaded_share));
+    const Eigen::VectorXd initial = detail::power_exponential_internal(start);
+    std::vector<double> counts = detail::bin_counts(histogram.bins, 0, histogram.bins.size());
+    counts.front() -= static_cast<double>(unloaded);  // f = 0 falls in the first bin
     auto expected = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& mu) {
         mu.resize(static_cast<Eigen::Index>(histogram.bins.size()));
         // a ≥ 0 is Eq. 1's domain: ln g must stay finite down to f = 0.
@@ -234,11 +403,47 @@ inline force_fit_result<power_exponential_force<double>> fit_power_exponential(
     if (!(natural[0] >= 0))
         throw fit_failed(fit_status::stalled, std::string("crushprob: ") + context + ": fitted a = " +
                                                   detail::format_value(natural[0]) + " is outside Eq. 1's domain a >= 0");
-    const Eigen::MatrixXd covariance = detail::propagate_covariance(
+    Eigen::MatrixXd covariance = detail::propagate_covariance(
         detail::power_exponential_natural, outcome.least_squares.parameters, outcome.least_squares.covariance);
-    return {power_exponential_force<double>(natural[0], natural[1], natural[2], natural[3]),
-            detail::name_parameters({"a", "b", "c", "d"}, natural, covariance), covariance, outcome.goodness,
-            outcome.least_squares, outcome.passes};
+    // The fit is conditioned on the loaded count; that count is itself binomial, and d carries
+    // its logarithm: var(ln(loaded share)) = p0 / (N (1 − p0)), independent of the shape.
+    const double unloaded_share = static_cast<double>(unloaded) / n;
+    covariance(3, 3) += unloaded_share / (n * loaded_share);
+    force_fit_result<power_exponential_force<double>> result{
+        power_exponential_force<double>(natural[0], natural[1], natural[2], natural[3]),
+        detail::name_parameters({"a", "b", "c", "d"}, natural, covariance), covariance, outcome.goodness,
+        outcome.least_squares, outcome.passes};
+    detail::record_unloaded(result, unloaded, n);
+    if (options.profile_intervals) {
+        // The final pass's χ², its weights 1/μ̂ held fixed, profiled over the other parameters.
+        const Eigen::VectorXd& optimum = outcome.least_squares.parameters;
+        Eigen::VectorXd mu_hat;
+        expected(optimum, mu_hat);
+        const Eigen::VectorXd sigma = mu_hat.cwiseMax(0.25).cwiseSqrt();
+        const Eigen::VectorXd observed = Eigen::Map<const Eigen::VectorXd>(counts.data(), static_cast<Eigen::Index>(counts.size()));
+        Eigen::VectorXd mu_trial;
+        auto residuals_at = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& r) {
+            expected(theta, mu_trial);
+            r = (observed - mu_trial).cwiseQuotient(sigma);
+        };
+        const double reduced = outcome.least_squares.reduced_chi_squared;
+        const covariance_scaling scaling = options.least_squares.scaling;
+        const bool scaled = scaling == covariance_scaling::reduced_chi_squared ||
+                            (scaling == covariance_scaling::reduced_chi_squared_if_above_one && reduced > 1);
+        const double delta = options.profile_delta_chi_squared * (scaled ? reduced : 1.0);
+        for (int which = 0; which < 4; ++which) {
+            fitted_parameter& p = result.parameters[static_cast<std::size_t>(which)];
+            std::tie(p.lower, p.upper) =
+                detail::power_exponential_profile(which, residuals_at, optimum, outcome.least_squares.covariance, delta,
+                                                  p.standard_error, options.least_squares);
+        }
+        // d also carries the binomial spread of ln(loaded share), independent of the shape.
+        fitted_parameter& d = result.parameters[3];
+        const double binomial = options.profile_delta_chi_squared * unloaded_share / (n * loaded_share);
+        d.lower = d.value - std::sqrt((d.value - d.lower) * (d.value - d.lower) + binomial);
+        d.upper = d.value + std::sqrt((d.upper - d.value) * (d.upper - d.value) + binomial);
+    }
+    return result;
 }
 
 /// Fits Eq. 2, g(f) = α e^{−βf}, to the bins that lie wholly above f0.
@@ -324,10 +529,11 @@ inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_rad
     const char* context = "fit_two_regime";
     detail::require_finite(context, "u_break", options.u_break);
     detail::require_count(context, "histogram.cells", histogram.cells.size(), 7);
-    detail::require_count(context, "histogram samples", histogram.sample_count(), 60);  // ten per parameter
+    const two_regime_force<double> printed = paper::eq11_force<double>();
     const two_regime_force<double> start =
         options.initial_guess ? *options.initial_guess
-                              : two_regime_force<double>(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, options.u_break);
+                              : two_regime_force<double>(printed.A1(), printed.mu(), printed.sigma(), printed.A2(), printed.B2(),
+                                                         printed.theta_deg(), options.u_break);
     if (start.A1() <= 0 || start.A2() <= 0)
         detail::throw_invalid(context, "initial_guess", "must have A1 > 0 and A2 > 0", detail::format_value(std::min(start.A1(), start.A2())));
     Eigen::VectorXd initial(6);
@@ -337,6 +543,21 @@ inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_rad
     for (const auto& cell : histogram.cells) counts.push_back(static_cast<double>(cell.force_bin.count));
     const double n = static_cast<double>(histogram.sample_count());
     const std::size_t rows = histogram.rows(), columns = histogram.columns();
+    // Unloaded grains (f = 0 exactly) are a point mass in the first column of their row: set aside.
+    std::size_t unloaded = 0;
+    if (options.separate_unloaded)
+        for (std::size_t i = 0; i < histogram.samples.size(); ++i)
+            if (histogram.samples[i] == 0) {
+                const std::size_t row = detail::bin_index(histogram.index_edges, histogram.radius_indices[i]);
+                if (row < rows) { counts[row * columns] -= 1; ++unloaded; }
+            }
+    detail::require_count(context, options.separate_unloaded ? "histogram samples with f > 0" : "histogram samples",
+                          histogram.sample_count() - unloaded, 60);  // ten per parameter
+    const double loaded_share = static_cast<double>(histogram.sample_count() - unloaded) / n;
+    if (!options.initial_guess) {  // the paper's amplitudes are for mass ≈ 1; the loaded grains hold loaded_share
+        initial[0] += std::log(loaded_share);
+        initial[3] += std::log(loaded_share);
+    }
     std::vector<double> row_survival(histogram.force_edges.size());
     auto expected = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& mu) {
         mu.setZero(static_cast<Eigen::Index>(counts.size()));
@@ -378,11 +599,21 @@ inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_rad
     };
     const detail::poisson_fit_outcome outcome = detail::fit_poisson_counts(counts, expected, initial, options, context, true);
     const Eigen::VectorXd values = detail::two_regime_natural(outcome.least_squares.parameters);
-    const Eigen::MatrixXd covariance = detail::propagate_covariance(
-        detail::two_regime_natural, outcome.least_squares.parameters, outcome.least_squares.covariance);
-    return {detail::two_regime_from_internal(outcome.least_squares.parameters, options.u_break),
-            detail::name_parameters({"A1", "mu", "sigma", "A2", "B2", "theta_deg"}, values, covariance), covariance,
-            outcome.goodness, outcome.least_squares, outcome.passes};
+    // The fit is conditioned on the loaded count, itself binomial: ln A1 and ln A2 both carry
+    // ln(loaded share), of variance p0 / (N (1 − p0)), independent of the shape.
+    Eigen::MatrixXd internal = outcome.least_squares.covariance;
+    const double unloaded_share = static_cast<double>(unloaded) / n;
+    const double share_variance = unloaded_share / (n * loaded_share);
+    for (Eigen::Index i : {0, 3})
+        for (Eigen::Index j : {0, 3}) internal(i, j) += share_variance;
+    const Eigen::MatrixXd covariance =
+        detail::propagate_covariance(detail::two_regime_natural, outcome.least_squares.parameters, internal);
+    force_fit_result<two_regime_force<double>> result{
+        detail::two_regime_from_internal(outcome.least_squares.parameters, options.u_break),
+        detail::name_parameters({"A1", "mu", "sigma", "A2", "B2", "theta_deg"}, values, covariance), covariance,
+        outcome.goodness, outcome.least_squares, outcome.passes};
+    detail::record_unloaded(result, unloaded, n);
+    return result;
 }
 
 }  // namespace crushprob

@@ -125,6 +125,7 @@ struct least_squares_result {
 /// Upper-tail probability of χ² with `dof` degrees of freedom; NaN when dof = 0.
 inline double chi_squared_p_value(double chi_squared, std::size_t degrees_of_freedom) {
     if (degrees_of_freedom == 0 || !(chi_squared >= 0)) return std::numeric_limits<double>::quiet_NaN();
+    if (chi_squared == std::numeric_limits<double>::infinity()) return 0;  // boost's cdf rejects an infinite argument
     const boost::math::chi_squared_distribution<double> distribution(static_cast<double>(degrees_of_freedom));
     return boost::math::cdf(boost::math::complement(distribution, chi_squared));
 }

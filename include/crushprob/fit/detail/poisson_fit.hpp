@@ -41,6 +41,14 @@ struct force_fit_options {
     std::size_t max_reweighting_passes = 40;  // each pass restarts from the last optimum, so passes are cheap
     /// Reweighting stops when no parameter moves by more than this many standard errors.
     double reweighting_tolerance = 1e-3;
+    /// Set the samples at f = 0 exactly aside as a point mass and fit the density to the others
+    /// (Eqs. 1 and 11; Eq. 2's tail never reaches f = 0). A DEM sample's grains without a contact
+    /// ("rattlers", 14 % of the active grains of the kernel's paper-scale sample at 2 MPa) all sit
+    /// at f = 0: no density can follow that spike, and fitted as density it drags Eq. 1 to a
+    /// near-Gaussian with its mode at 0 and b → ∞, where the fit stalls. Such grains never
+    /// crush, so the fitted model keeps mass 1 − (their fraction) and its S(x) for x > 0 stays
+    /// that of every grain.
+    bool separate_unloaded = true;
 };
 
 /// A fitted parameter in the model's own parametrisation.
@@ -51,6 +59,13 @@ struct fitted_parameter {
     double value = 0;
     /// Standard error, from the covariance propagated to this parametrisation (delta method).
     double standard_error = 0;
+    /// Profile-likelihood interval [lower, upper] where the fit computes one (Eq. 1): the values
+    /// at which χ² minimised over the other parameters rises by the chosen Δχ² (1: 68.3 %).
+    /// Asymmetric where the parameter is a curved function of well-determined ones, as Eq. 1's
+    /// a, b and d are; ±∞ where χ² never rises that far (e.g. b towards the Gaussian limit), a
+    /// domain edge (a = 0) where the interval reaches it; NaN where not computed.
+    double lower = std::numeric_limits<double>::quiet_NaN();
+    double upper = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Pearson goodness of fit of a histogram fit: χ² = Σ (n_i − μ_i)²/μ_i over the fitted bins.
@@ -176,7 +191,11 @@ inline std::vector<fitted_parameter> name_parameters(const std::vector<std::stri
     std::vector<fitted_parameter> out;
     for (std::size_t j = 0; j < names.size(); ++j) {
         const auto k = static_cast<Eigen::Index>(j);
-        out.push_back({names[j], values[k], std::sqrt(std::max(covariance(k, k), 0.0))});
+        fitted_parameter p;
+        p.name = names[j];
+        p.value = values[k];
+        p.standard_error = std::sqrt(std::max(covariance(k, k), 0.0));
+        out.push_back(p);
     }
     return out;
 }
