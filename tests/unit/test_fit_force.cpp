@@ -322,6 +322,32 @@ TEST(TwoRegimeFit, RecoversEq11FromJointSamples) {
     EXPECT_EQ(fit.goodness.bins, h.cells.size());
 }
 
+TEST(TwoRegimeFit, SetsUnloadedGrainsAsideAndRecoversEq11) {
+    const crushprob::two_regime_force<double> truth(0.8, 0.45, 0.30, 15.0, -4.2, -35.0, 0.9);
+    joint_sample s = draw_two_regime(truth, 30000, 34);
+    const double p0 = 0.1;
+    std::mt19937_64 engine(35);
+    std::bernoulli_distribution unloaded(p0);
+    for (double& f : s.f)
+        if (unloaded(engine)) f = 0;
+    auto options = unit_normalisation();
+    options.radius_bins = 5;
+    options.radius_min = 1e-3;
+    options.radius_max = 2e-3;
+    const auto h = crushprob::make_force_radius_histogram(s.f, s.radius, options);
+    const auto fit = crushprob::fit_two_regime(h);
+    // The loaded grains hold 1 − p0 of the joint mass: the amplitudes come out scaled by (1 − p0)/M_tot.
+    expect_within_three_errors(fit.unloaded_fraction, p0);
+    expect_within_three_errors(fit.parameter("A1"), truth.A1() * (1 - p0) / s.total_mass);
+    expect_within_three_errors(fit.parameter("mu"), truth.mu());
+    expect_within_three_errors(fit.parameter("sigma"), truth.sigma());
+    expect_within_three_errors(fit.parameter("A2"), truth.A2() * (1 - p0) / s.total_mass);
+    expect_within_three_errors(fit.parameter("B2"), truth.B2());
+    expect_within_three_errors(fit.parameter("theta_deg"), truth.theta_deg());
+    EXPECT_GT(fit.goodness.p_value, 0.001);
+    EXPECT_EQ(fit.unloaded_count, static_cast<std::size_t>(std::count(s.f.begin(), s.f.end(), 0.0)));
+}
+
 TEST(TwoRegimeFit, FittedModelPlugsIntoASizeDependentScene) {
     const crushprob::two_regime_force<double> truth(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9);
     const joint_sample s = draw_two_regime(truth, 5000, 33);

@@ -30,6 +30,20 @@ crushprob::exponential_tail_force<Real> eq2() { return crushprob::paper::eq2_for
 template <class Real>
 crushprob::two_regime_force<Real> eq11() { return crushprob::paper::eq11_force<Real>(); }
 
+// The double model's own binary parameters at 50 digits, for comparisons of double against
+// 50-digit arithmetic (the factories' 50-digit models hold the printed decimals instead, which
+// differ from the doubles in the 17th digit).
+crushprob::power_exponential_force<reference_real> at_reference(const crushprob::power_exponential_force<double>& g) {
+    return {reference_real(g.a()), reference_real(g.b()), reference_real(g.c()), reference_real(g.d())};
+}
+crushprob::exponential_tail_force<reference_real> at_reference(const crushprob::exponential_tail_force<double>& g) {
+    return {reference_real(g.alpha()), reference_real(g.beta()), reference_real(g.domain_lower())};
+}
+crushprob::two_regime_force<reference_real> at_reference(const crushprob::two_regime_force<double>& g) {
+    return {reference_real(g.A1()), reference_real(g.mu()),        reference_real(g.sigma()),  reference_real(g.A2()),
+            reference_real(g.B2()), reference_real(g.theta_deg()), reference_real(g.u_break())};
+}
+
 const double not_a_number = std::numeric_limits<double>::quiet_NaN();
 const double infinity = std::numeric_limits<double>::infinity();
 
@@ -72,7 +86,7 @@ TEST(PowerExponential, SurvivalEqualsTheIntegralOfThePdfAt50Digits) {
 
 TEST(PowerExponential, DoubleMatches50DigitsDeepIntoTheTail) {
     const auto g = eq1<double>();
-    const auto ref = eq1<reference_real>();
+    const auto ref = at_reference(g);
     for (double x : log_grid(1e-3, 1e6, 120)) {
         const reference_real log_s = ref.log_survival(reference_real(x));
         // ln g sums terms as large as d = 54, so a few ε·54 of absolute error is rounding.
@@ -109,7 +123,7 @@ TEST(ExponentialTail, PrintedEq2HasTailMassFoundIndependently) {
     EXPECT_NEAR(g.mean(), 2 + 1 / 3.77, 1e-15);
     EXPECT_NEAR(g.normalised().mass(), 1.0, 1e-14);
     EXPECT_EQ(g.domain_lower(), 2.0);
-    const auto ref = eq2<reference_real>();
+    const auto ref = at_reference(g);
     for (double x : log_grid(1e-2, 1e7, 50)) {
         EXPECT_LT(log_difference(g.log_survival(x), ref.log_survival(reference_real(x))), 1e-15) << x;
         const reference_real numeric = integral_above([&](const reference_real& f) { return ref.pdf(f); }, reference_real(x));
@@ -163,7 +177,7 @@ TEST(TwoRegime, SurvivalAndMeanEqualTheIntegralsOfThePdfAt50Digits) {
 
 TEST(TwoRegime, DoubleMatches50DigitsOnBothSidesOfTheBreak) {
     const auto g = eq11<double>();
-    const auto ref = eq11<reference_real>();
+    const auto ref = at_reference(g);
     for (double index : {0.0, 0.1, 0.5, 0.9, 1.0}) {
         const double f_break = g.break_point(index);
         std::vector<double> xs = log_grid(1e-4, 1e6, 80);

@@ -396,7 +396,11 @@ inline force_fit_result<power_exponential_force<double>> fit_power_exponential(
             // The common cause deserves naming: Eq. 1 has no interior optimum for such data.
             throw fit_failed(failure.status(), std::string(failure.what()) +
                                                    "; Eq. 1 fails this way when the sample is barely right-skewed (its best"
-                                                   " fit is then the Gaussian limit b -> infinity) or needs a < 0");
+                                                   " fit is then the Gaussian limit b -> infinity) or needs a < 0" +
+                                                   (!options.separate_unloaded && histogram.bins.front().count > 0 &&
+                                                            std::count(histogram.samples.begin(), histogram.samples.end(), 0.0) > 0
+                                                        ? ", or when grains at f = 0 (left in by separate_unloaded = false) make a spike"
+                                                        : ""));
         }
     }();
     const Eigen::VectorXd natural = detail::power_exponential_natural(outcome.least_squares.parameters);
