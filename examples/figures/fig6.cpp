@@ -232,9 +232,10 @@ int main(int argc, char** argv) {
         const auto agreed = figures::compare_with_prediction(
             series, n_active, [&](double f) { return crush_probability(kernel_empirical, f, tolerance).value; });
         std::printf("first crush: F_mean %.4g N at strain %.4g\n", agreed.first_crush_force, agreed.first_crush_strain);
-        std::printf("onset predicted (N P = 1, N = %zu): paper eq7 %.4g N, paper eq8 %.4g N, kernel empirical %.4g N\n", active,
-                    crushprob::onset_mean_force(eq7, n_active), crushprob::onset_mean_force(eq8, n_active),
-                    crushprob::onset_mean_force(kernel_empirical, n_active, tolerance));
+        std::printf("onset predicted (N P = 1, N = %zu): paper eq7 %.4g N, paper eq8 %.4g N, kernel empirical %.4g N, kernel eq1 fit %.4g N\n",
+                    active, crushprob::onset_mean_force(eq7, n_active), crushprob::onset_mean_force(eq8, n_active),
+                    crushprob::onset_mean_force(kernel_empirical, n_active, tolerance),
+                    eq1_fit ? crushprob::onset_mean_force(kernel_eq1, n_active, tolerance) : NAN);
         std::printf("simulation inside the binomial band of the kernel prediction up to F_mean %.4g N\n", agreed.agree_until);
 
         // PNGs.
