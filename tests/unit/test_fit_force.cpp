@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <string>
@@ -134,6 +135,7 @@ void expect_recovery_over_seeds(const eq1_truth& truth, std::size_t count, int r
     }
     // 68.3 % nominal; the bounds are about ±3 binomial standard deviations for 80 intervals.
     const double coverage = double(covered) / intervals;
+    std::printf("68.3 %% profile intervals covered the truth in %d of %d cases\n", covered, intervals);
     EXPECT_GT(coverage, 0.52) << covered << " of " << intervals;
     EXPECT_LT(coverage, 0.84) << covered << " of " << intervals;
 }
