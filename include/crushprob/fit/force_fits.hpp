@@ -181,7 +181,10 @@ template <class ResidualsAt>
 std::pair<double, double> power_exponential_profile(int which, ResidualsAt residuals_at, const Eigen::VectorXd& optimum,
                                                     const Eigen::MatrixXd& covariance, double delta, double wald_error,
                                                     const least_squares_options& options) {
-    const auto [t_hat, rest_hat] = power_exponential_unpinned(which, optimum);
+    // Plain variables, not a structured binding: C++17 lambdas may not capture bindings.
+    const std::pair<double, Eigen::VectorXd> unpinned = power_exponential_unpinned(which, optimum);
+    const double t_hat = unpinned.first;
+    const Eigen::VectorXd rest_hat = unpinned.second;
     // Along the profile the optimum moves, to first order, along C ∇t / (∇tᵀ C ∇t) per unit of t:
     // the start of each pinned fit, far better than the last one where the ridge curves.
     Eigen::VectorXd gradient(4);
