@@ -162,6 +162,7 @@ int run(const options& o) {
 
     if (o.bench_steps > 0) {
         const double coordination_before = sim.coordination();
+        const std::int64_t builds_before = sim.neighbour_list_builds();
         const auto start = std::chrono::steady_clock::now();
         const std::clock_t cpu_start = std::clock();
         sim.run(o.bench_steps);
@@ -171,7 +172,8 @@ int run(const options& o) {
         const double rate = atom_steps / seconds;
         std::cout << "crushprob-dem bench: " << sim.size() << " atoms, " << o.bench_steps << " steps, " << o.threads
                   << " thread(s), dt " << sim.timestep() << " s, coordination " << coordination_before << " -> "
-                  << sim.coordination() << ", neighbour pairs " << sim.neighbour_pairs() << ", " << seconds
+                  << sim.coordination() << ", neighbour pairs " << sim.neighbour_pairs() << ", neighbour-list builds "
+                  << sim.neighbour_list_builds() - builds_before << ", " << seconds
                   << " s wall, " << cpu_seconds << " s cpu, atom-steps/s " << rate << " (per cpu-second "
                   << atom_steps / cpu_seconds << ")\n";
         return 0;

@@ -6,6 +6,10 @@
 #include <numeric>
 #include <sstream>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace crushprob::dem {
 
 namespace {
@@ -100,6 +104,14 @@ void keep_only(std::vector<T>& data, const std::vector<std::uint8_t>& keep) {
 // particle per step showed in the profile): copysign and a mask, fewer
 // instructions than converting (v > 0) - (v < 0) to a double; the same value
 // for every v except NaN, which stops the run anyway.
+int thread_number() {
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+
 double damping_term(double alpha, double force, double v) {
     const double term = std::copysign(alpha * std::fabs(force), v);
     return v != 0 ? term : 0.0;
@@ -420,34 +432,57 @@ void simulation::build_neighbour_list() {
     for_each_particle_array([&](auto& data) { permute(data, order); });
     permute(cell_index, order);
 
+    // The pair search, row by row in parallel: each thread fills its own
+    // buffer for its contiguous block of rows (schedule(static)), and the
+    // blocks are then copied in row order, so the list is the same for any
+    // number of threads.
+    const int threads = settings_.threads;
+    std::vector<std::vector<std::uint32_t>> thread_rows(static_cast<std::size_t>(threads));
+    std::vector<std::uint32_t> row_length(n, 0);
     pair_first_.assign(n + 1, 0);
-    pair_j_.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-        const int cx = static_cast<int>(cell_index[i] % cells[0]);
-        const int cy = static_cast<int>((cell_index[i] / cells[0]) % cells[1]);
-        const int cz = static_cast<int>(cell_index[i] / (static_cast<std::size_t>(cells[0]) * cells[1]));
-        for (int dz = -1; dz <= 1; ++dz) {
-            const int zc = cz + dz;
-            if (zc < 0 || zc >= cells[2]) continue;
-            for (int dy = -1; dy <= 1; ++dy) {
-                const int yc = cy + dy;
-                if (yc < 0 || yc >= cells[1]) continue;
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int xc = cx + dx;
-                    if (xc < 0 || xc >= cells[0]) continue;
-                    const std::size_t c = (static_cast<std::size_t>(zc) * cells[1] + yc) * cells[0] + xc;
-                    for (std::uint32_t j = cell_start[c]; j < cell_start[c + 1]; ++j) {
-                        if (j <= i) continue;
-                        const double ddx = x_[j] - x_[i], ddy = y_[j] - y_[i], ddz = z_[j] - z_[i];
-                        const double reach = radius_[i] + radius_[j] + settings_.skin;
-                        if (ddx * ddx + ddy * ddy + ddz * ddz < reach * reach) pair_j_.push_back(j);
+    const long long count = static_cast<long long>(n);
+    const double skin = settings_.skin;
+#pragma omp parallel num_threads(threads)
+    {
+        std::vector<std::uint32_t>& mine = thread_rows[static_cast<std::size_t>(thread_number())];
+        std::size_t my_first_row = n;
+#pragma omp for schedule(static)
+        for (long long ii = 0; ii < count; ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            if (my_first_row == n) my_first_row = i;
+            const std::size_t row_start = mine.size();
+            const int cx = static_cast<int>(cell_index[i] % cells[0]);
+            const int cy = static_cast<int>((cell_index[i] / cells[0]) % cells[1]);
+            const int cz = static_cast<int>(cell_index[i] / (static_cast<std::size_t>(cells[0]) * cells[1]));
+            for (int dz = -1; dz <= 1; ++dz) {
+                const int zc = cz + dz;
+                if (zc < 0 || zc >= cells[2]) continue;
+                for (int dy = -1; dy <= 1; ++dy) {
+                    const int yc = cy + dy;
+                    if (yc < 0 || yc >= cells[1]) continue;
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int xc = cx + dx;
+                        if (xc < 0 || xc >= cells[0]) continue;
+                        const std::size_t c = (static_cast<std::size_t>(zc) * cells[1] + yc) * cells[0] + xc;
+                        for (std::uint32_t j = cell_start[c]; j < cell_start[c + 1]; ++j) {
+                            if (j <= i) continue;
+                            const double ddx = x_[j] - x_[i], ddy = y_[j] - y_[i], ddz = z_[j] - z_[i];
+                            const double reach = radius_[i] + radius_[j] + skin;
+                            if (ddx * ddx + ddy * ddy + ddz * ddz < reach * reach) mine.push_back(j);
+                        }
                     }
                 }
             }
+            // Ascending j inside a row keeps the memory walk forward.
+            std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row_start), mine.end());
+            row_length[i] = static_cast<std::uint32_t>(mine.size() - row_start);
         }
-        // Ascending j inside a row keeps the memory walk forward.
-        std::sort(pair_j_.begin() + pair_first_[i], pair_j_.end());
-        pair_first_[i + 1] = static_cast<std::uint32_t>(pair_j_.size());
+#pragma omp single
+        {
+            for (std::size_t i = 0; i < n; ++i) pair_first_[i + 1] = pair_first_[i] + row_length[i];
+            pair_j_.resize(pair_first_[n]);
+        }
+        if (!mine.empty()) std::copy(mine.begin(), mine.end(), pair_j_.begin() + pair_first_[my_first_row]);
     }
 
     const std::size_t pairs = pair_j_.size();
@@ -455,7 +490,9 @@ void simulation::build_neighbour_list() {
     history_.assign(pairs, pair_history{{0, 0, 0}});
     result_.assign(pairs, pair_result{0, 0, 0, 0, 0, 0, 0, 0});
     if (!saved.empty())
-        for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for num_threads(threads) schedule(static)
+        for (long long ii = 0; ii < count; ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
             for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
                 const std::uint32_t j = pair_j_[p];
                 const std::uint64_t key = pair_key(id_[i], id_[j]);
@@ -466,6 +503,7 @@ void simulation::build_neighbour_list() {
                 const double orient = id_[i] < id_[j] ? 1.0 : -1.0;
                 for (int a = 0; a < 3; ++a) history_[p].s[a] = orient * it->s[a];
             }
+        }
 
     x0_ = x_, y0_ = y_, z0_ = z_;
     radius_scale_at_build_ = radius_scale_;
@@ -538,109 +576,186 @@ void simulation::gather(std::size_t i, double f[3], double t[3], double& max_nor
     max_normal = fmax;
 }
 
+// The pair loop's inputs and outputs as raw pointers: the compiler cannot
+// prove that the vectors' buffers do not alias each other and would
+// otherwise reload them every iteration. Valid until the next rebuild.
+struct simulation::pair_kernel {
+    const double* __restrict x;
+    const double* __restrict y;
+    const double* __restrict z;
+    const double* __restrict vx;
+    const double* __restrict vy;
+    const double* __restrict vz;
+    const double* __restrict wx;
+    const double* __restrict wy;
+    const double* __restrict wz;
+    const double* __restrict rad;
+    const double* __restrict mass;
+    const std::uint32_t* __restrict first;
+    const std::uint32_t* __restrict js;
+    pair_history* __restrict history;
+    pair_result* __restrict result;
+    effective_contact k;
+    bool viscous;
+    double shear_dt;
+
+    // The forces of row i's pairs into their slots; true if an overlap is
+    // too deep for the linear contact. Inlined: as a call it cost 3.5 % more
+    // instructions per step (callgrind, docs/dem.md).
+    [[gnu::always_inline]] bool row(std::size_t i) const {
+        bool too_deep = false;
+        const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+        for (std::uint32_t p = first[i], end = first[i + 1]; p < end; ++p) {
+            const std::uint32_t j = js[p];
+            const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
+            const double rj = rad[j];
+            const double rsum = ri + rj;
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            pair_result& out = result[p];
+            if (d2 >= rsum * rsum) {
+                // A contact that opens forgets its shear spring. Test the
+                // spring rather than the flag: after a rebuild the flags
+                // are fresh but transferred springs are not.
+                double* s = history[p].s;
+                if (s[0] != 0 || s[1] != 0 || s[2] != 0) s[0] = s[1] = s[2] = 0;
+                // An open pair's slot holds zeros, so the gather sums it
+                // without a (mispredicted) branch.
+                if (out.in_contact) out = pair_result{0, 0, 0, 0, 0, 0, 0, 0};
+                continue;
+            }
+            const double dist = std::sqrt(d2);
+            const double inv = 1.0 / dist;
+            contact_kinematics c;
+            c.nx = dx * inv, c.ny = dy * inv, c.nz = dz * inv;
+            c.overlap = rsum - dist;
+            if (c.overlap > diverged_overlap_ratio * std::min(ri, rj)) too_deep = true;
+            const double sx = ri * wx[i] + rj * wx[j];
+            const double sy = ri * wy[i] + rj * wy[j];
+            const double sz = ri * wz[i] + rj * wz[j];
+            c.vx = vx[j] - vx[i] - (sy * c.nz - sz * c.ny);
+            c.vy = vy[j] - vy[i] - (sz * c.nx - sx * c.nz);
+            c.vz = vz[j] - vz[i] - (sx * c.ny - sy * c.nx);
+            c.reduced_mass = viscous ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
+            c.dt = shear_dt;
+            const contact_force f = ball_contact(k, c, history[p].s);
+            out.fx = f.fx, out.fy = f.fy, out.fz = f.fz;
+            out.cx = f.cx, out.cy = f.cy, out.cz = f.cz;
+            out.normal = f.normal;
+            out.in_contact = 1;
+        }
+        return too_deep;
+    }
+};
+
+
+// The per-particle arrays of a step as raw pointers (see pair_kernel).
+// Valid until the next rebuild.
+struct simulation::particle_kernel {
+    double* __restrict x;
+    double* __restrict y;
+    double* __restrict z;
+    double* __restrict vx;
+    double* __restrict vy;
+    double* __restrict vz;
+    double* __restrict wx;
+    double* __restrict wy;
+    double* __restrict wz;
+    double* __restrict ax;
+    double* __restrict ay;
+    double* __restrict az;
+    double* __restrict alx;
+    double* __restrict aly;
+    double* __restrict alz;
+    double* __restrict max_normal;
+    const double* __restrict x0;
+    const double* __restrict y0;
+    const double* __restrict z0;
+    const double* __restrict inv_mass;
+    const double* __restrict inv_inertia;
+    double dt, half, alpha;
+
+    // Gathers particle i's forces, damps them and stores its accelerations.
+    void accelerate(const simulation& sim, std::size_t i) const {
+        double f[3], t[3];
+        sim.gather(i, f, t, max_normal[i]);
+        if (alpha > 0) {
+            const double v[3] = {vx[i], vy[i], vz[i]};
+            const double w[3] = {wx[i], wy[i], wz[i]};
+            for (int a = 0; a < 3; ++a) {
+                f[a] -= damping_term(alpha, f[a], v[a]);
+                t[a] -= damping_term(alpha, t[a], w[a]);
+            }
+        }
+        ax[i] = f[0] * inv_mass[i], ay[i] = f[1] * inv_mass[i], az[i] = f[2] * inv_mass[i];
+        alx[i] = t[0] * inv_inertia[i], aly[i] = t[1] * inv_inertia[i];
+        alz[i] = t[2] * inv_inertia[i];
+    }
+    // Half a kick with the stored accelerations; false if a velocity
+    // component is not finite.
+    bool kick(std::size_t i) const {
+        vx[i] += half * ax[i], vy[i] += half * ay[i], vz[i] += half * az[i];
+        wx[i] += half * alx[i], wy[i] += half * aly[i], wz[i] += half * alz[i];
+        return std::isfinite(vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) ||
+               (std::isfinite(vx[i]) && std::isfinite(vy[i]) && std::isfinite(vz[i]) && std::isfinite(wx[i]) &&
+                std::isfinite(wy[i]) && std::isfinite(wz[i]));
+    }
+    // The drift; returns the squared displacement since the last build.
+    double drift(std::size_t i) const {
+        x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+        const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+        return dx * dx + dy * dy + dz * dz;
+    }
+};
+
+simulation::particle_kernel simulation::particle_kernel_now() {
+    return {x_.data(),   y_.data(),   z_.data(),   vx_.data(),  vy_.data(),  vz_.data(),
+            wx_.data(),  wy_.data(),  wz_.data(),  ax_.data(),  ay_.data(),  az_.data(),
+            alx_.data(), aly_.data(), alz_.data(), max_normal_force_.data(), x0_.data(),
+            y0_.data(),  z0_.data(),  inv_mass_.data(), inv_inertia_.data(), dt_, 0.5 * dt_,
+            law_.damping == damping_mode::local ? law_.local_damping : 0.0};
+}
+
+simulation::pair_kernel simulation::pair_kernel_now(double shear_dt) {
+    return {x_.data(),     y_.data(),      z_.data(),         vx_.data(),     vy_.data(),      vz_.data(),
+            wx_.data(),    wy_.data(),     wz_.data(),        radius_.data(), mass_.data(),    pair_first_.data(),
+            pair_j_.data(), history_.data(), result_.data(), k_,             law_.damping == damping_mode::viscous,
+            shear_dt};
+}
+
 void simulation::compute_forces(double shear_dt) {
-    const std::size_t n = size();
-    const effective_contact k = k_;
-    const bool viscous = law_.damping == damping_mode::viscous;
-    const double alpha = law_.damping == damping_mode::local ? law_.local_damping : 0.0;
     int too_deep = 0;
-    const long long count = static_cast<long long>(n);
-    const double* __restrict x = x_.data();
-    const double* __restrict y = y_.data();
-    const double* __restrict z = z_.data();
-    const double* __restrict vx = vx_.data();
-    const double* __restrict vy = vy_.data();
-    const double* __restrict vz = vz_.data();
-    const double* __restrict wx = wx_.data();
-    const double* __restrict wy = wy_.data();
-    const double* __restrict wz = wz_.data();
-    const double* __restrict rad = radius_.data();
-    const double* __restrict mass = mass_.data();
-    const std::uint32_t* __restrict first = pair_first_.data();
-    const std::uint32_t* __restrict js = pair_j_.data();
-    pair_history* __restrict history = history_.data();
-    pair_result* __restrict result = result_.data();
+    const long long count = static_cast<long long>(size());
+    const pair_kernel pairs = pair_kernel_now(shear_dt);
+    const particle_kernel particles = particle_kernel_now();
 #pragma omp parallel num_threads(settings_.threads)
     {
 #pragma omp for schedule(static) reduction(max : too_deep)
-        for (long long ii = 0; ii < count; ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-            for (std::uint32_t p = first[i], end = first[i + 1]; p < end; ++p) {
-                const std::uint32_t j = js[p];
-                const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
-                const double rj = rad[j];
-                const double rsum = ri + rj;
-                const double d2 = dx * dx + dy * dy + dz * dz;
-                pair_result& out = result[p];
-                if (d2 >= rsum * rsum) {
-                    // A contact that opens forgets its shear spring. Test the
-                    // spring rather than the flag: after a rebuild the flags
-                    // are fresh but transferred springs are not.
-                    double* s = history[p].s;
-                    if (s[0] != 0 || s[1] != 0 || s[2] != 0) s[0] = s[1] = s[2] = 0;
-                    // An open pair's slot holds zeros, so the gather sums it
-                    // without a (mispredicted) branch.
-                    if (out.in_contact) out = pair_result{0, 0, 0, 0, 0, 0, 0, 0};
-                    continue;
-                }
-                const double dist = std::sqrt(d2);
-                const double inv = 1.0 / dist;
-                contact_kinematics c;
-                c.nx = dx * inv, c.ny = dy * inv, c.nz = dz * inv;
-                c.overlap = rsum - dist;
-                if (c.overlap > diverged_overlap_ratio * std::min(ri, rj)) too_deep = 1;
-                const double sx = ri * wx[i] + rj * wx[j];
-                const double sy = ri * wy[i] + rj * wy[j];
-                const double sz = ri * wz[i] + rj * wz[j];
-                c.vx = vx[j] - vx[i] - (sy * c.nz - sz * c.ny);
-                c.vy = vy[j] - vy[i] - (sz * c.nx - sx * c.nz);
-                c.vz = vz[j] - vz[i] - (sx * c.ny - sy * c.nx);
-                c.reduced_mass = viscous ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
-                c.dt = shear_dt;
-                const contact_force f = ball_contact(k, c, history[p].s);
-                out.fx = f.fx, out.fy = f.fy, out.fz = f.fz;
-                out.cx = f.cx, out.cy = f.cy, out.cz = f.cz;
-                out.normal = f.normal;
-                out.in_contact = 1;
-            }
-        }
+        for (long long ii = 0; ii < count; ++ii)
+            if (pairs.row(static_cast<std::size_t>(ii))) too_deep = 1;
 #pragma omp for schedule(static)
-        for (long long ii = 0; ii < count; ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            double f[3], t[3];
-            gather(i, f, t, max_normal_force_[i]);
-            if (alpha > 0) {
-                const double v[3] = {vx[i], vy[i], vz[i]};
-                const double w[3] = {wx[i], wy[i], wz[i]};
-                for (int a = 0; a < 3; ++a) {
-                    f[a] -= damping_term(alpha, f[a], v[a]);
-                    t[a] -= damping_term(alpha, t[a], w[a]);
-                }
-            }
-            ax_[i] = f[0] * inv_mass_[i], ay_[i] = f[1] * inv_mass_[i], az_[i] = f[2] * inv_mass_[i];
-            alx_[i] = t[0] * inv_inertia_[i], aly_[i] = t[1] * inv_inertia_[i];
-            alz_[i] = t[2] * inv_inertia_[i];
+        for (long long ii = 0; ii < count; ++ii) particles.accelerate(*this, static_cast<std::size_t>(ii));
+    }
+    if (too_deep) throw_too_deep();
+}
+
+void simulation::throw_too_deep() const {
+    const std::size_t n = size();
+    double worst = 0;
+    std::size_t wi = 0, wj = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+            const std::uint32_t j = pair_j_[p];
+            const double d = std::sqrt((x_[j] - x_[i]) * (x_[j] - x_[i]) + (y_[j] - y_[i]) * (y_[j] - y_[i]) +
+                                       (z_[j] - z_[i]) * (z_[j] - z_[i]));
+            const double ratio = (radius_[i] + radius_[j] - d) / std::min(radius_[i], radius_[j]);
+            if (ratio > worst) worst = ratio, wi = i, wj = j;
         }
-    }
-    if (too_deep) {
-        double worst = 0;
-        std::size_t wi = 0, wj = 0;
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
-                const std::uint32_t j = pair_j_[p];
-                const double d = std::sqrt((x_[j] - x_[i]) * (x_[j] - x_[i]) + (y_[j] - y_[i]) * (y_[j] - y_[i]) +
-                                           (z_[j] - z_[i]) * (z_[j] - z_[i]));
-                const double ratio = (radius_[i] + radius_[j] - d) / std::min(radius_[i], radius_[j]);
-                if (ratio > worst) worst = ratio, wi = i, wj = j;
-            }
-        std::ostringstream msg;
-        msg << "crushprob-dem: run diverged at step " << steps_ << ": overlap of particles " << id_[wi]
-            << " and " << id_[wj] << " is " << worst << " of the smaller radius (limit "
-            << diverged_overlap_ratio << "); timestep " << dt_ << " s against the stability limit "
-            << timestep_limit() << " s: reduce the timestep or the loading rate";
-        throw simulation_diverged(msg.str());
-    }
+    std::ostringstream msg;
+    msg << "crushprob-dem: run diverged at step " << steps_ << ": overlap of particles " << id_[wi] << " and "
+        << id_[wj] << " is " << worst << " of the smaller radius (limit " << diverged_overlap_ratio
+        << "); timestep " << dt_ << " s against the stability limit " << timestep_limit()
+        << " s: reduce the timestep or the loading rate";
+    throw simulation_diverged(msg.str());
 }
 
 void simulation::check_finite_or_throw() const {
@@ -665,45 +780,183 @@ void simulation::check_finite_or_throw() const {
 // time stepping
 
 void simulation::step() {
-    const std::size_t n = size();
-    const double dt = dt_, half = 0.5 * dt_;
+    if (!crushing_enabled_) {
+        run_without_crushing(1);
+        return;
+    }
     double max_d2 = 0;
-    const long long count = static_cast<long long>(n);
+    const long long count = static_cast<long long>(size());
     int non_finite = 0;
+    {
+        const particle_kernel particles = particle_kernel_now();
 #pragma omp parallel for num_threads(settings_.threads) schedule(static) reduction(max : max_d2, non_finite)
-    for (long long ii = 0; ii < count; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        vx_[i] += half * ax_[i], vy_[i] += half * ay_[i], vz_[i] += half * az_[i];
-        wx_[i] += half * alx_[i], wy_[i] += half * aly_[i], wz_[i] += half * alz_[i];
-        x_[i] += dt * vx_[i], y_[i] += dt * vy_[i], z_[i] += dt * vz_[i];
-        const double dx = x_[i] - x0_[i], dy = y_[i] - y0_[i], dz = z_[i] - z0_[i];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (!(d2 <= max_d2)) max_d2 = d2;  // also catches NaN
-        if (!std::isfinite(d2)) non_finite = 1;
+        for (long long ii = 0; ii < count; ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            particles.kick(i);
+            const double d2 = particles.drift(i);
+            if (!(d2 <= max_d2)) max_d2 = d2;  // also catches NaN
+            if (!std::isfinite(d2)) non_finite = 1;
+        }
     }
     if (non_finite) check_finite_or_throw();
-    for (int w = 0; w < 6; ++w) walls_.position[w] += dt * walls_.velocity[w];
+    for (int w = 0; w < 6; ++w) walls_.position[w] += dt_ * walls_.velocity[w];
     ++steps_;
 
-    const double growth = 2 * (radius_scale_ - radius_scale_at_build_) * max_reference_radius_;
-    if (2 * std::sqrt(max_d2) + std::max(growth, 0.0) > settings_.skin) build_neighbour_list();
-    compute_forces(dt);
-    if (crushing_enabled_) handle_crushing();
+    if (needs_rebuild(max_d2)) build_neighbour_list();
+    compute_forces(dt_);
+    handle_crushing();
 
-    // Crushing may have removed particles.
+    // Crushing may have removed particles and reallocated the arrays.
     const long long remaining = static_cast<long long>(size());
+    const particle_kernel particles = particle_kernel_now();
 #pragma omp parallel for num_threads(settings_.threads) schedule(static) reduction(max : non_finite)
-    for (long long ii = 0; ii < remaining; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        vx_[i] += half * ax_[i], vy_[i] += half * ay_[i], vz_[i] += half * az_[i];
-        wx_[i] += half * alx_[i], wy_[i] += half * aly_[i], wz_[i] += half * alz_[i];
-        if (!std::isfinite(vx_[i] + vy_[i] + vz_[i] + wx_[i] + wy_[i] + wz_[i])) non_finite = 1;
-    }
+    for (long long ii = 0; ii < remaining; ++ii)
+        if (!particles.kick(static_cast<std::size_t>(ii))) non_finite = 1;
     if (non_finite) check_finite_or_throw();
 }
 
+bool simulation::needs_rebuild(double max_displacement2) const {
+    const double growth = 2 * (radius_scale_ - radius_scale_at_build_) * max_reference_radius_;
+    return 2 * std::sqrt(max_displacement2) + std::max(growth, 0.0) > settings_.skin;
+}
+
 void simulation::run(std::int64_t steps) {
+    if (!crushing_enabled_) {
+        run_without_crushing(steps);
+        return;
+    }
     for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+// The same arithmetic as step() in the same order, so the same bits, but
+// with one parallel region for all the steps instead of three per step: on
+// a shared machine every fork and barrier of a sleeping (passive) team
+// costs a wake-up of tens of microseconds, against a step of ~1 ms. A step
+// here has two barriers: after the drift (the neighbour-list check needs
+// every displacement) and after the pair loop (the gather needs every
+// pair). The gather, the second half-kick of step s and the first
+// half-kick and drift of step s + 1 touch only particle i, so they form
+// one loop; schedule(static) over the same count gives every thread the
+// same particles in each loop of the region.
+void simulation::run_without_crushing(std::int64_t steps) {
+    if (steps <= 0) return;
+    const int threads = settings_.threads;
+    const std::int64_t end_step = steps_ + steps;
+    // One cache line per thread for its largest squared displacement.
+    constexpr std::size_t stride = 8;
+    std::vector<double> thread_max_d2(stride * static_cast<std::size_t>(threads), 0.0);
+    // Set by any thread (atomic writes), read after a barrier.
+    int non_finite = 0, too_deep = 0;
+    const long long count = static_cast<long long>(size());
+    // The region ends where a step needs a new neighbour list: the build has
+    // parallel loops of its own, then the step goes on in a new region.
+    bool resume_after_rebuild = false;
+    for (;;) {
+        bool rebuild = false;  // written by the master thread only
+#pragma omp parallel num_threads(threads)
+        {
+            double& my_max_d2 = thread_max_d2[stride * static_cast<std::size_t>(thread_number())];
+            const particle_kernel particles = particle_kernel_now();
+            const pair_kernel pairs = pair_kernel_now(dt_);
+            if (!resume_after_rebuild) {
+                double max_d2 = 0;
+                bool finite = true;
+#pragma omp for schedule(static) nowait
+                for (long long ii = 0; ii < count; ++ii) {
+                    const auto i = static_cast<std::size_t>(ii);
+                    particles.kick(i);  // step() does not check this half-kick either
+                    const double d2 = particles.drift(i);
+                    if (!(d2 <= max_d2)) max_d2 = d2;  // also catches NaN
+                    finite = finite && std::isfinite(d2);
+                }
+                my_max_d2 = max_d2;
+                if (!finite) {
+#pragma omp atomic write
+                    non_finite = 1;
+                }
+            }
+            for (bool drifted = !resume_after_rebuild;;) {
+                if (drifted) {
+#pragma omp barrier
+                    // Every thread takes the same decisions from the same shared values.
+                    int stop = 0;
+#pragma omp atomic read
+                    stop = non_finite;
+                    if (stop) break;
+                    double max_d2 = 0;
+                    for (int t = 0; t < threads; ++t)
+                        max_d2 = std::max(max_d2, thread_max_d2[stride * static_cast<std::size_t>(t)]);
+                    if (needs_rebuild(max_d2)) {
+#pragma omp master
+                        rebuild = true;
+                        break;
+                    }
+                    // No barrier: the pair loop reads neither the walls nor
+                    // the step count, and it ends with one.
+#pragma omp master
+                    {
+                        for (int w = 0; w < 6; ++w) walls_.position[w] += dt_ * walls_.velocity[w];
+                        ++steps_;
+                    }
+                }
+                bool deep = false;
+#pragma omp for schedule(static) nowait
+                for (long long ii = 0; ii < count; ++ii)
+                    if (pairs.row(static_cast<std::size_t>(ii))) deep = true;
+                if (deep) {
+#pragma omp atomic write
+                    too_deep = 1;
+                }
+#pragma omp barrier
+                int stop = 0;
+#pragma omp atomic read
+                stop = too_deep;
+                if (stop) {
+                    // step() computes every force before it stops.
+#pragma omp for schedule(static)
+                    for (long long ii = 0; ii < count; ++ii)
+                        particles.accelerate(*this, static_cast<std::size_t>(ii));
+                    break;
+                }
+                // steps_ changes only after the next barrier.
+                const bool last = steps_ == end_step;
+                double next_max_d2 = 0;
+                bool finite = true;
+#pragma omp for schedule(static) nowait
+                for (long long ii = 0; ii < count; ++ii) {
+                    const auto i = static_cast<std::size_t>(ii);
+                    particles.accelerate(*this, i);
+                    if (!particles.kick(i)) {
+                        finite = false;
+                        continue;  // left as step() leaves it, for the diagnosis
+                    }
+                    if (last) continue;
+                    particles.kick(i);
+                    const double d2 = particles.drift(i);
+                    if (!(d2 <= next_max_d2)) next_max_d2 = d2;
+                    finite = finite && std::isfinite(d2);
+                }
+                my_max_d2 = next_max_d2;
+                if (!finite) {
+#pragma omp atomic write
+                    non_finite = 1;
+                }
+                if (last) break;
+                drifted = true;
+            }
+        }
+        if (!rebuild) break;
+        for (int w = 0; w < 6; ++w) walls_.position[w] += dt_ * walls_.velocity[w];
+        ++steps_;
+        build_neighbour_list();
+        resume_after_rebuild = true;
+    }
+    if (too_deep) throw_too_deep();
+    if (non_finite) {
+        check_finite_or_throw();
+        throw simulation_diverged("crushprob-dem: run diverged at step " + std::to_string(steps_) +
+                                  ": a squared displacement overflowed");
+    }
 }
 
 void simulation::handle_crushing() {

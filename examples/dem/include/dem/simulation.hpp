@@ -211,7 +211,18 @@ private:
     void validate_settings() const;
     void index_second_members();
     void build_neighbour_list();
+    struct pair_kernel;
+    /// The pair loop over the current neighbour list (valid until a rebuild).
+    pair_kernel pair_kernel_now(double shear_dt);
     void compute_forces(double shear_dt);
+    struct particle_kernel;
+    /// The kicks, drift and force gather on the current arrays (valid until a rebuild).
+    particle_kernel particle_kernel_now();
+    /// run() when no particle can crush: one OpenMP parallel region for all
+    /// the steps, two barriers per step (docs/dem.md, "How it is made fast").
+    void run_without_crushing(std::int64_t steps);
+    bool needs_rebuild(double max_displacement2) const;
+    [[noreturn]] void throw_too_deep() const;
     void gather(std::size_t i, double f[3], double t[3], double& max_normal) const;
     void check_finite_or_throw() const;
     void handle_crushing();
