@@ -101,6 +101,19 @@ void describe(const dem::simulation& sim) {
               << " Pa, dt " << sim.timestep() << " s\n";
 }
 
+// The number of steps, at most `limit`, after which the axial strain first
+// reaches `strain_max`: the walls advanced as the simulation advances them
+// (position += dt * velocity a step), so that run(k) stops where stepping
+// one step at a time would.
+std::int64_t steps_before_strain(const dem::simulation& sim, double height0, double strain_max, std::int64_t limit) {
+    dem::box_walls walls = sim.walls();
+    for (std::int64_t k = 1; k < limit; ++k) {
+        for (int w = 0; w < 6; ++w) walls.position[w] += sim.timestep() * walls.velocity[w];
+        if (!((height0 - (walls.position[dem::z_max] - walls.position[dem::z_min])) / height0 < strain_max)) return k;
+    }
+    return limit;
+}
+
 int run(const options& o) {
     dem::contact_law law;
     if (o.damping == "viscous") {
@@ -235,7 +248,14 @@ int run(const options& o) {
 
     write_row();
     while (strain_now() < o.strain_max) {
-        sim.step();
+        if (sim.crushing_enabled()) {
+            sim.step();
+        } else {
+            // No crush events to write between rows: run to the next row (or
+            // to the final strain) in one call, one OpenMP region.
+            const std::int64_t to_row = o.series_every - (sim.steps_taken() - step0) % o.series_every;
+            sim.run(steps_before_strain(sim, height0, o.strain_max, to_row));
+        }
         for (const dem::crush_event& e : sim.take_crush_events())
             crushes << e.step - step0 << ',' << strain_now() << ',' << e.mean_max_force_active << ',' << e.id << ','
                     << e.radius << ',' << e.force << ',' << e.strength << '\n';

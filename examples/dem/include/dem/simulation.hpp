@@ -173,6 +173,9 @@ public:
     const contact_law& law() const { return law_; }
     std::vector<particle_spec> particles() const;
     std::int64_t neighbour_list_builds() const { return builds_; }
+    /// False when every strength is infinite: then nothing can crush and
+    /// run() takes its one-region path.
+    bool crushing_enabled() const { return crushing_enabled_; }
     std::size_t neighbour_pairs() const { return pair_j_.size(); }
 
     /// Mean of the two z-wall normal forces over the x–y cross-section [Pa],
