@@ -102,6 +102,29 @@ TEST(System, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_TRUE(same_state(one, two));
 }
 
+// run(N) fuses one step's gather and half-kick with the next step's drift inside
+// one parallel region; step() is the unfused form. Both must give the same bits,
+// across rebuilds (a small skin forces several).
+TEST(System, FusedRunOfStepsEqualsSingleSteps) {
+    auto sample = dem_test::small_jammed_sample(400, 0.02, 5, 1);
+    dem::run_settings run;
+    run.timestep = sample->timestep();
+    run.threads = 2;
+    run.skin = 2e-5;
+    dem::simulation fused(sample->particles(), sample->walls(), sample->law(), run);
+    dem::simulation single(sample->particles(), sample->walls(), sample->law(), run);
+    for (auto* sim : {&fused, &single}) {
+        sim->set_wall_velocity(dem::z_min, 0.2);
+        sim->set_wall_velocity(dem::z_max, -0.2);
+    }
+    fused.run(300);
+    for (int s = 0; s < 300; ++s) single.step();
+    ASSERT_GT(fused.neighbour_list_builds(), 2);
+    ASSERT_GT(fused.coordination(), 3.0);
+    EXPECT_EQ(fused.neighbour_list_builds(), single.neighbour_list_builds());
+    EXPECT_TRUE(same_state(fused, single));
+}
+
 TEST(System, ShearHistorySurvivesNeighbourListRebuilds) {
     // The same loaded sample stepped with a skin that forces a rebuild (and
     // a re-sort of the particles) almost every step, and with a normal skin.
