@@ -56,6 +56,10 @@ if(CRUSHPROB_BUILD_BENCHMARKS)
 endif()
 
 # Doxygen API reference: `cmake --build --preset release --target docs`.
+# The CTest test docs_warning_free runs the same Doxyfile and fails on every
+# warning not listed in cmake/doxygen-known-warnings.txt (the headers not yet
+# documented; the list only shrinks), so a new undocumented public type or
+# function fails the tests.
 find_package(Doxygen QUIET)
 if(DOXYGEN_FOUND)
   set(DOXYGEN_PROJECT_NAME crushprob)
@@ -67,4 +71,14 @@ if(DOXYGEN_FOUND)
   set(DOXYGEN_USE_MDFILE_AS_MAINPAGE ${PROJECT_SOURCE_DIR}/README.md)
   doxygen_add_docs(docs ${PROJECT_SOURCE_DIR}/include/crushprob ${PROJECT_SOURCE_DIR}/README.md
                    COMMENT "Doxygen API reference into ${PROJECT_BINARY_DIR}/docs")
+  if(CRUSHPROB_BUILD_TESTS)
+    add_test(NAME docs_warning_free
+             COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/check_doxygen_warnings.sh ${DOXYGEN_EXECUTABLE}
+                     ${PROJECT_BINARY_DIR}/Doxyfile.docs ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/docs-check
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(docs_warning_free PROPERTIES TIMEOUT 300 LABELS docs)
+  endif()
+elseif(CRUSHPROB_BUILD_TESTS)
+  message(STATUS "doxygen not found: no docs target, no docs_warning_free test "
+                 "(scripts/install-deps.sh installs it)")
 endif()

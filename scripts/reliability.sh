@@ -1,52 +1,57 @@
 #!/usr/bin/env bash
-# Sanitizers and fuzzing (issue 7, docs/reliability.md):
-#  1. the asan preset (g++, -fsanitize=address,undefined): builds the tests and
-#     runs them, minus the slowest 50-digit cases (the asan test preset's exclude
-#     filter, listed in docs/reliability.md);
-#  2. the fuzz preset (clang, libFuzzer + ASan + UBSan): runs each fuzz target
-#     for FUZZ_SECONDS (default 60) from the committed seed corpus.
+# Sanitizers, the clang -Werror build and bounded fuzzing (issue 7,
+# docs/reliability.md), all from ONE build, the asan preset: clang 14 with
+# -fsanitize=address,undefined -fno-sanitize-recover=undefined and
+# -Wall -Wextra -Wpedantic -Werror, every target of the tree plus the libFuzzer
+# binaries (CRUSHPROB_FUZZ=ON).
+#  1. configure and build it: the whole tree compiles warning-free under clang;
+#  2. ctest --preset asan: the tests under the sanitizers, minus the exclusions
+#     of the asan test preset (listed, with the reason, in docs/reliability.md);
+#  3. each fuzz target for FUZZ_SECONDS (default 60) from its committed seed
+#     corpus (the corpus is only read; new inputs go to build/asan/fuzz/).
 # Exits non-zero on a build failure, a failing test, a sanitizer report or a
-# fuzzer crash; a crash input is left in build/fuzz/ as crash-<target>-*.
+# fuzzer crash; a crash input is left as build/asan/fuzz/crash-<target>-*,
+# to be copied into tests/fuzz/regressions/<target>/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 fuzz_seconds=${FUZZ_SECONDS:-60}
+stage_start=$SECONDS
+stage_done() { echo "== reliability: $1 took $((SECONDS - stage_start)) s"; stage_start=$SECONDS; }
 
-echo "== asan: configure, build, test"
+echo "== reliability: configure and build the asan preset (clang, ASan + UBSan, -Werror)"
 cmake --preset asan
 cmake --build --preset asan
+stage_done "asan build"
+
+echo "== reliability: tests under ASan + UBSan"
 ctest --preset asan
+stage_done "asan tests"
 
-echo "== fuzz: configure, build"
-cmake --preset fuzz
-cmake --build --preset fuzz
-
-# Each target with its seed corpus and dictionary; the readers' target exists
-# once include/crushprob/io/csv.hpp does.
-targets="scene_file scene_probability"
-if [ -f include/crushprob/io/csv.hpp ]; then targets="$targets readers"; fi
-for target in $targets; do
+fuzz_dir=build/asan/fuzz
+mkdir -p "$fuzz_dir"
+for target in scene_file scene_probability readers; do
   case $target in
-    readers) corpus=tests/fuzz/corpus/readers; dict=() ;;
-    *) corpus=tests/fuzz/corpus/scene_file; dict=(-dict=tests/fuzz/scene.dict) ;;
+    readers) corpus=tests/fuzz/corpus/readers; dict=tests/fuzz/readers.dict ;;
+    *) corpus=tests/fuzz/corpus/scene_file; dict=tests/fuzz/scene.dict ;;
   esac
-  echo "== fuzz: $target for ${fuzz_seconds} s"
-  # New inputs go to a scratch directory; the committed corpus is only read.
-  scratch=build/fuzz/corpus-$target
+  echo "== reliability: fuzz_$target for ${fuzz_seconds} s"
+  scratch=$fuzz_dir/corpus-$target
   mkdir -p "$scratch"
-  log=build/fuzz/$target.log
+  log=$fuzz_dir/$target.log
   status=0
-  ./build/fuzz/tests/fuzz/fuzz_$target \
+  ./build/asan/tests/fuzz/fuzz_$target \
     -max_total_time="$fuzz_seconds" -timeout=60 -rss_limit_mb=4096 \
-    "${dict[@]}" -print_final_stats=1 \
-    -artifact_prefix="build/fuzz/crash-$target-" \
+    -dict="$dict" -print_final_stats=1 \
+    -artifact_prefix="$fuzz_dir/crash-$target-" \
     "$scratch" "$corpus" >"$log" 2>&1 || status=$?
-  # The run's size and outcome; the whole log stays in build/fuzz/.
+  # The run's size and outcome; the whole log stays in build/asan/fuzz/.
   grep -E "^(#[0-9]+ +(INITED|DONE)|stat::number_of_executed_units|Done )" "$log" || true
   if [ "$status" -ne 0 ]; then
     tail -n 60 "$log" >&2
-    echo "fuzz_$target failed (exit $status): see $log and build/fuzz/crash-$target-*" >&2
+    echo "fuzz_$target failed (exit $status): see $log and $fuzz_dir/crash-$target-*" >&2
     exit 1
   fi
+  stage_done "fuzz_$target"
 done
 echo "== reliability: all passed"

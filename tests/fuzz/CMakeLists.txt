@@ -2,19 +2,15 @@
 #  - always, linked with replay_main.cpp, as a CTest test that replays the seed
 #    corpus and every former crash (regressions/) - with g++, clang and the
 #    sanitizer preset alike;
-#  - with CRUSHPROB_FUZZ=ON and clang, as a libFuzzer binary (fuzz preset,
+#  - with CRUSHPROB_FUZZ=ON and clang, as a libFuzzer binary (the asan preset;
 #    scripts/reliability.sh runs each for a bounded time).
 option(CRUSHPROB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(CRUSHPROB_FUZZ)
-  # What the fuzz build preset builds: every libFuzzer binary and nothing else.
+  # Every libFuzzer binary and nothing else: `--target crushprob_fuzz`.
   add_custom_target(crushprob_fuzz)
 endif()
 
-set(CRUSHPROB_FUZZ_TARGETS scene_file scene_probability)
-# The contact-data readers, where the tree has them (they landed from the io branch).
-if(EXISTS ${PROJECT_SOURCE_DIR}/include/crushprob/io/csv.hpp)
-  list(APPEND CRUSHPROB_FUZZ_TARGETS readers)
-endif()
+set(CRUSHPROB_FUZZ_TARGETS scene_file scene_probability readers)
 foreach(target IN LISTS CRUSHPROB_FUZZ_TARGETS)
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})

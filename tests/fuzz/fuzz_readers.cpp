@@ -2,7 +2,8 @@
 // arbitrary bytes.
 //
 // The first byte picks the reader (CSV contacts, CSV particles, LAMMPS dump
-// local, LAMMPS dump atoms, LIGGGHTS dump local), the rest is the file. Each
+// local, LAMMPS dump atoms, LIGGGHTS pair/gran/local, LIGGGHTS
+// wall/gran/local), the rest is the file. Each
 // reader reads every snapshot and record, and the particle table is built
 // from the particle readers. Allowed outcomes: the whole file read, or
 // io::parse_error (malformed data), io::file_error, or invalid_parameter (a
@@ -60,7 +61,7 @@ void read_dump(Reader& reader) {
 
 void read_all(unsigned selector, const std::string& path) {
     using namespace crushprob::io;
-    switch (selector % 5) {
+    switch (selector % 6) {
     case 0: {
         contact_csv_reader reader(path);
         contact_record record;
@@ -84,8 +85,14 @@ void read_all(unsigned selector, const std::string& path) {
         read_dump<lammps_atom_reader, particle_record>(reader);
         break;
     }
-    default: {
+    case 4: {
         liggghts_local_reader reader(path, "cpgl", liggghts_layout::from_keywords({"pos", "id", "force"}));
+        read_dump<liggghts_local_reader, contact_record>(reader);
+        break;
+    }
+    default: {
+        liggghts_local_reader reader(path, "cw", liggghts_layout::from_keywords({"pos", "id", "force"}),
+                                     liggghts_contacts::wall);
         read_dump<liggghts_local_reader, contact_record>(reader);
         break;
     }

@@ -1,12 +1,15 @@
 # The readers of contact data (include/crushprob/io/): unit tests on committed
-# fixtures, malformed-input tests and a streaming benchmark.
-set(io_tests test_io_csv test_io_dumps test_io_reduce test_io_malformed)
+# fixtures, malformed-input tests, the streaming memory test and a streaming
+# benchmark.
+set(io_tests test_io_csv test_io_dumps test_io_reduce test_io_malformed test_io_streaming_memory)
 foreach(name IN LISTS io_tests)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE CRUSHPROB_IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+find_package(Threads REQUIRED)
+target_link_libraries(test_io_streaming_memory PRIVATE Threads::Threads)
 
 if(CRUSHPROB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -231,3 +231,99 @@ TEST(LiggghtsLocal, ReadsARealLiggghts38Dump) {
     EXPECT_NEAR((*c.tangential_on_i)[1], 3.567631784e-06, 1e-9);
     EXPECT_FALSE(reader.next_snapshot());
 }
+
+// tests/io/data/liggghts_wall_real.in: spheres of radius 1 mm; 1 at (3, 5, 0.95) mm
+// and 2 at (4.9, 5, 0.95) mm on the bottom mesh (z = 0, mesh 0), 2 sliding
+// along +x; 3 at (7, 5.5, 3.25) mm under the top mesh (z = 4.2 mm, mesh 1).
+TEST(LiggghtsWall, ReadsARealLiggghts38WallDump) {
+    liggghts_local_reader reader(io_test::fixture("liggghts_wall_pos_id_force.dump"), "cw",
+                                 liggghts_layout::from_keywords({"pos", "id", "force"}),
+                                 liggghts_contacts::wall);
+    EXPECT_EQ(reader.kind(), liggghts_contacts::wall);
+    ASSERT_TRUE(reader.next_snapshot());
+    contact_record c;
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_TRUE(c.wall);
+    EXPECT_EQ(c.i, 1);
+    EXPECT_EQ(c.j, 0);  // the bottom mesh
+    // branch from the centre to the contact point (3, 5, 0) mm
+    EXPECT_NEAR((*c.branch)[2], -0.00095, 1e-15);
+    EXPECT_NEAR((*c.branch)[0], 0.0, 1e-15);
+    // F = (0, 0, 0.02100710278) N pushes the sphere up, away from the wall
+    EXPECT_NEAR(c.normal_force, 0.02100710278, 1e-13);
+    EXPECT_NEAR(*c.tangential_force, 0.0, 1e-15);
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_EQ(c.i, 2);
+    EXPECT_EQ(c.j, 0);
+    // F = (-0.0004747358816, 0, 0.02100710278) N: friction opposes the +x sliding
+    EXPECT_NEAR(c.normal_force, 0.02100710278, 1e-13);
+    EXPECT_NEAR(*c.tangential_force, 0.0004747358816, 1e-15);
+    EXPECT_NEAR((*c.tangential_on_i)[0], -0.0004747358816, 1e-15);
+    ASSERT_TRUE(reader.next(c));
+    EXPECT_EQ(c.i, 3);
+    EXPECT_EQ(c.j, 1);  // the top mesh
+    EXPECT_NEAR((*c.branch)[2], 0.00095, 1e-15);
+    EXPECT_NEAR(c.normal_force, 0.02100710278, 1e-13);
+    EXPECT_FALSE(reader.next(c));
+    ASSERT_TRUE(reader.next_snapshot());
+    EXPECT_EQ(reader.timestep(), 1);
+    ASSERT_TRUE(reader.next(c) && reader.next(c) && reader.next(c));
+    EXPECT_FALSE(reader.next(c));
+    EXPECT_FALSE(reader.next_snapshot());
+}
+
+// The same run with `pos id force force_normal delta`: LIGGGHTS's own normal
+// force and overlap against the reader's projection of `force` on the branch
+// vector and r - |branch| of the first dump.
+TEST(LiggghtsWall, ProjectionAgreesWithTheComputesOwnNormalForceAndOverlap) {
+    liggghts_local_reader projected(io_test::fixture("liggghts_wall_pos_id_force.dump"), "cw",
+                                    liggghts_layout::from_keywords({"pos", "id", "force"}),
+                                    liggghts_contacts::wall);
+    liggghts_local_reader direct(
+        io_test::fixture("liggghts_wall_pos_id_force_normal_delta.dump"), "cw",
+        liggghts_layout::from_keywords({"delta", "force_normal", "id", "pos", "force"}),
+        liggghts_contacts::wall);
+    const double radius = 0.001;
+    std::size_t compared = 0;
+    while (projected.next_snapshot()) {
+        ASSERT_TRUE(direct.next_snapshot());
+        ASSERT_EQ(projected.timestep(), direct.timestep());
+        contact_record a, b;
+        while (projected.next(a)) {
+            ASSERT_TRUE(direct.next(b));
+            EXPECT_EQ(a.i, b.i);
+            EXPECT_EQ(a.j, b.j);
+            EXPECT_NEAR(a.normal_force, b.normal_force, 1e-9 * b.normal_force);
+            ASSERT_TRUE(b.overlap.has_value());
+            EXPECT_NEAR(radius - std::sqrt((*a.branch)[0] * (*a.branch)[0] + (*a.branch)[1] * (*a.branch)[1] +
+                                           (*a.branch)[2] * (*a.branch)[2]),
+                        *b.overlap, 1e-13);
+            ++compared;
+        }
+        EXPECT_FALSE(direct.next(b));
+    }
+    EXPECT_FALSE(direct.next_snapshot());
+    EXPECT_EQ(compared, 6u);
+}
+
+TEST(LiggghtsWall, WallContactsCountForTheirParticleInTheReduction) {
+    particle_table table;
+    particle_record p;
+    p.radius = 0.001;
+    for (particle_id id : {1, 2, 3, 4}) {
+        p.id = id;
+        table.add(p);
+    }
+    liggghts_local_reader reader(io_test::fixture("liggghts_wall_pos_id_force.dump"), "cw",
+                                 liggghts_layout::from_keywords({"pos", "id", "force"}),
+                                 liggghts_contacts::wall);
+    ASSERT_TRUE(reader.next_snapshot());
+    const particle_forces forces = reduce_max_forces(reader, table);
+    EXPECT_EQ(forces.wall_contacts, 3u);
+    EXPECT_EQ(forces.particle_contacts, 0u);
+    for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_NEAR(forces.particles[k].max_normal_force, 0.02100710278, 1e-13) << k;
+        EXPECT_EQ(forces.particles[k].contacts, 1u);
+    }
+    EXPECT_EQ(forces.particles[3].max_normal_force, 0.0);  // particle 4 touches nothing
+}

@@ -230,6 +230,55 @@ TEST(Malformed, LiggghtsMissingComputeColumn) {
         9, 1, "lacks required column 'c_cpgl[1]'");
 }
 
+// A wall/gran/local dump read as pair/gran/local: the periodic-image flag
+// column holds particle ids. Particle 1 passes for a flag; particle 2, on the
+// second data line (line 11), is refused at the ninth field (column 41).
+TEST(Malformed, LiggghtsWallDumpReadAsPairContacts) {
+    expect_parse_error(
+        [] {
+            liggghts_local_reader reader(io_test::fixture("liggghts_wall_pos_id_force.dump"), "cw",
+                                         liggghts_layout::from_keywords({"pos", "id", "force"}));
+            ASSERT_TRUE(reader.next_snapshot());
+            contact_record c;
+            while (reader.next(c)) {
+            }
+        },
+        11, 41, "'c_cw[9]' is 2, not the 0/1 periodic-image flag of compute pair/gran/local");
+}
+
+TEST(Malformed, LiggghtsWallNegativeMeshIndex) {
+    expect_parse_error(
+        [] {
+            liggghts_local_reader reader(
+                write_temp("wall.dump", "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ENTRIES\n1\n"
+                                        "ITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n"
+                                        "ITEM: ENTRIES c_w[1] c_w[2] c_w[3] c_w[4] c_w[5] c_w[6]\n"
+                                        "-1 0 7 0 0 2.5\n"),
+                "w", liggghts_layout::from_keywords({"id", "force_normal"}), liggghts_contacts::wall);
+            ASSERT_TRUE(reader.next_snapshot());
+            contact_record c;
+            reader.next(c);
+        },
+        10, 1, "the mesh index 'c_w[1]' must be non-negative");
+}
+
+TEST(Malformed, LiggghtsWallUnknownParticleNamesItsColumn) {
+    particle_table table;
+    particle_record p;
+    p.id = 1;
+    p.radius = 0.001;
+    table.add(p);
+    expect_parse_error(
+        [&table] {
+            liggghts_local_reader reader(io_test::fixture("liggghts_wall_pos_id_force.dump"), "cw",
+                                         liggghts_layout::from_keywords({"pos", "id", "force"}),
+                                         liggghts_contacts::wall);
+            ASSERT_TRUE(reader.next_snapshot());
+            reduce_max_forces(reader, table);
+        },
+        11, 41, "particle id 2 is not in the particle table");
+}
+
 TEST(Malformed, MissingFileIsAFileError) {
     EXPECT_THROW(contact_csv_reader("/nonexistent/crushprob/contacts.csv"), file_error);
 }

@@ -2,25 +2,45 @@
 #define CRUSHPROB_IO_LIGGGHTS_HPP
 
 /// \file
-/// Streaming reader of LIGGGHTS `compute pair/gran/local` data written with
+/// Streaming reader of LIGGGHTS `compute pair/gran/local` (particle–particle)
+/// and `compute wall/gran/local` (particle–mesh-wall) data written with
 /// `dump local` (LIGGGHTS 3.x).
 ///
-/// The compute writes its values in a fixed order whatever the order of the
-/// keywords on its command line (compute_pair_gran_local.cpp): pos (6: both
-/// centres), vel (6), id (3: both ids and a periodic-image flag), force (3,
-/// the total contact force), force_normal (3), force_tangential (3), torque
-/// (3), history (as many values as the pair style keeps, 3 for tangential
-/// history), contactArea (1), delta (1, the overlap), heatFlux (1). With no
-/// keyword it writes pos vel id force torque history contactArea. The dump
-/// names the columns `c_ID[1]`, `c_ID[2]`, ..., so the reader needs the
-/// keywords to know which is which: liggghts_layout does that arithmetic.
+/// Both computes write their values in a fixed order whatever the order of
+/// the keywords on their command line (compute_pair_gran_local.cpp, which
+/// implements both): pos (6), vel (6), id (3), force (3, the total contact
+/// force), force_normal (3), force_tangential (3), torque (3), history (as
+/// many values as the pair or wall style keeps, 3 for tangential history),
+/// contactArea (1), delta (1, the overlap), heatFlux (1). With no keyword
+/// they write pos vel id force torque history contactArea. The dump names the
+/// columns `c_ID[1]`, `c_ID[2]`, ..., so the reader needs the keywords to know
+/// which is which: liggghts_layout does that arithmetic.
 ///
-/// The normal force is |F·n| with n the unit vector between the centres
-/// (minimum image across periodic faces: positions are dumped remapped into
-/// the box), or |force_normal| when dumped; the tangential force is
-/// |F - (F·n) n| or |force_tangential|. `force` is the force on the first
-/// particle, as in LAMMPS, so F - (F·n) n is also kept as the tangential
-/// vector on i (contact_record::tangential_on_i) for the Love–Weber stress.
+/// What the values are differs between the two computes (liggghts_contacts):
+///
+/// | values | pair/gran/local | wall/gran/local |
+/// |---|---|---|
+/// | pos | centre of the first, centre of the second particle [m] | contact point on the wall, centre of the particle [m] |
+/// | vel | velocities of both particles [m/s] | wall velocity at the contact, particle velocity [m/s] |
+/// | id | id of the first, id of the second particle, periodic-image flag (0/1) | index of the mesh within the fix wall/gran (0-based), triangle id, particle id |
+/// | force, force_normal, force_tangential | on the first particle [N] | on the particle [N] |
+/// | delta | overlap r_i + r_j - distance [m] | overlap r - distance to the contact point [m] |
+///
+/// The normal force is |force_normal| when dumped, else |F·n| with n the unit
+/// vector from the (first) particle's centre to the other centre or to the
+/// contact point (minimum image across periodic faces: positions are dumped
+/// remapped into the box); the tangential force is |force_tangential| or
+/// |F - (F·n) n|. `force` is the force on the (first) particle, so
+/// F - (F·n) n is also kept as the tangential vector on i
+/// (contact_record::tangential_on_i) for the Love–Weber stress.
+///
+/// The file does not say which compute wrote it. A pair/gran/local dump
+/// carries a 0/1 flag where wall/gran/local puts the particle id, so the pair
+/// reader refuses a third id value other than 0 or 1 (file, line, column,
+/// and the advice to read the file as wall contacts); a wall dump whose
+/// particles all have ids 0 and 1 passes that check unnoticed, and a pair
+/// dump read as wall contacts is noticed only when its ids are not in the
+/// particle table.
 
 #include <crushprob/core/error.hpp>
 #include <crushprob/io/csv.hpp>
@@ -37,7 +57,7 @@
 namespace crushprob {
 namespace io {
 
-/// Where each quantity of a `compute pair/gran/local` sits (0-based offsets
+/// Where each quantity of a `compute pair/gran/local` (or wall/gran/local) sits (0-based offsets
 /// within the compute's values), computed from the keywords it was given.
 struct liggghts_layout {
     std::optional<std::size_t> pos;               ///< both centres (6 values) [m]
@@ -97,16 +117,34 @@ struct liggghts_layout {
     }
 };
 
-/// Reads contacts from a LIGGGHTS `dump local` of `compute pair/gran/local`,
-/// snapshot by snapshot. The compute must have been given `id` and either
-/// `force_normal` or both `pos` and `force`.
+/// Which LIGGGHTS compute wrote a `dump local` file.
+enum class liggghts_contacts {
+    pair,  ///< `compute pair/gran/local`: particle–particle contacts
+    wall   ///< `compute wall/gran/local`: particle–wall contacts of a mesh `fix wall/gran`
+};
+
+/// Reads contacts from a LIGGGHTS `dump local` of `compute pair/gran/local`
+/// or `compute wall/gran/local`, snapshot by snapshot. The compute must have
+/// been given `id` and either `force_normal` or both `pos` and `force`.
+///
+/// Wall contacts come out with contact_record::wall set, i the particle id,
+/// j the index of the mesh within the fix wall/gran (0 for the first mesh of
+/// its `meshes` list), and the branch vector from the particle's centre to
+/// the contact point when `pos` was dumped. A mesh is one wall; the triangle
+/// id is not kept.
 class liggghts_local_reader {
 public:
     /// \param path        the dump file
     /// \param compute_id  the compute's ID (columns are `c_<compute_id>[k]`)
     /// \param layout      the compute's keywords, see liggghts_layout
-    liggghts_local_reader(std::string path, std::string compute_id, liggghts_layout layout)
-        : dump_(std::move(path), "ENTRIES"), compute_id_(std::move(compute_id)), layout_(layout) {
+    /// \param kind        which compute wrote the file (pair/gran/local by default)
+    ///
+    /// Throws invalid_parameter when the layout lacks `id` or a way to the
+    /// normal force, file_error when the file cannot be opened.
+    liggghts_local_reader(std::string path, std::string compute_id, liggghts_layout layout,
+                          liggghts_contacts kind = liggghts_contacts::pair)
+        : dump_(std::move(path), "ENTRIES"), compute_id_(std::move(compute_id)), layout_(layout),
+          kind_(kind) {
         if (!layout_.id || !(layout_.force_normal || (layout_.pos && layout_.force)))
             throw invalid_parameter("crushprob: liggghts_local_reader: parameter 'layout' must "
                                     "include id and either force_normal or pos and force");
@@ -124,20 +162,40 @@ public:
         return true;
     }
 
-    /// The next contact of the current snapshot; false at its end.
+    /// The next contact of the current snapshot; false at its end. Throws
+    /// parse_error on a malformed line, and on a pair/gran/local line whose
+    /// periodic-image flag is not 0 or 1 (a wall/gran/local line, most likely).
     bool next(contact_record& out) {
         std::string_view line;
         if (!dump_.next_data_line(line)) return false;
-        out.i = id(*layout_.id);
-        out.j = id(*layout_.id + 1);
-        out.wall = false;
+        const std::size_t ids = *layout_.id;
+        out.wall = kind_ == liggghts_contacts::wall;
+        if (out.wall) {
+            out.i = id(ids + 2);
+            out.j = id(ids);
+            if (out.j < 0) dump_.source().fail(field(ids).column, "the mesh index '" + name(ids) +
+                                                                      "' must be non-negative");
+        } else {
+            out.i = id(ids);
+            out.j = id(ids + 1);
+            const particle_id image = id(ids + 2);
+            if (image != 0 && image != 1)
+                dump_.source().fail(
+                    field(ids + 2).column,
+                    "'" + name(ids + 2) + "' is " + std::to_string(image) +
+                        ", not the 0/1 periodic-image flag of compute pair/gran/local; a "
+                        "compute wall/gran/local dump has the particle id there: read it with "
+                        "liggghts_contacts::wall");
+        }
         out.branch.reset();
         out.overlap.reset();
         out.tangential_force.reset();
         out.tangential_on_i.reset();
         if (layout_.pos) {
+            // pair: the two centres; wall: the contact point, then the centre
             const vector3 first = vec(*layout_.pos), second = vec(*layout_.pos + 3);
-            out.branch = detail::minimum_image(first, second, dump_.box());
+            out.branch = out.wall ? detail::minimum_image(second, first, dump_.box())
+                                  : detail::minimum_image(first, second, dump_.box());
         }
         if (layout_.force_normal) {
             out.normal_force = detail::norm(vec(*layout_.force_normal));
@@ -146,10 +204,12 @@ public:
             const double length = detail::norm(*out.branch);
             if (!(length > 0))
                 dump_.source().fail(field(*layout_.pos).column,
-                                    "the two centres coincide: no contact normal");
-            // `force` acts on the first particle (checked on a LIGGGHTS 3.8
-            // dump: it points from the second centre to the first), so its
-            // projection on the branch from first to second is -N.
+                                    out.wall ? "the contact point is the particle's centre: no "
+                                               "contact normal"
+                                             : "the two centres coincide: no contact normal");
+            // `force` acts on the (first) particle and pushes it away from
+            // the other body (checked on LIGGGHTS 3.8 dumps of both computes),
+            // so its projection on the branch towards that body is -N.
             const double along = detail::dot(force, *out.branch) / length;
             out.normal_force = std::abs(along);
             vector3 tangential = force;
@@ -164,8 +224,9 @@ public:
 
     /// Throws parse_error at the column of `which` in the line last read.
     [[noreturn]] void fail_at(contact_field which, const std::string& what) const {
-        const std::size_t k = *layout_.id + (which == contact_field::j ? 1 : 0);
-        dump_.source().fail(field(k).column, what);
+        const bool wall = kind_ == liggghts_contacts::wall;
+        const std::size_t offset = which == contact_field::j ? (wall ? 0 : 1) : (wall ? 2 : 0);
+        dump_.source().fail(field(*layout_.id + offset).column, what);
     }
 
     /// Timestep of the current snapshot.
@@ -174,6 +235,8 @@ public:
     const box_bounds& box() const noexcept { return dump_.box(); }
     /// The path being read.
     const std::string& path() const noexcept { return dump_.source().path(); }
+    /// Which compute the reader takes the file to come from.
+    liggghts_contacts kind() const noexcept { return kind_; }
 
 private:
     const std::string& name(std::size_t k) const { return names_[k]; }
@@ -185,6 +248,7 @@ private:
     detail::dump_snapshot_reader dump_;
     std::string compute_id_;
     liggghts_layout layout_;
+    liggghts_contacts kind_;
     std::vector<std::size_t> column_;
     std::vector<std::string> names_;
 };

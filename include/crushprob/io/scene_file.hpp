@@ -39,17 +39,23 @@ public:
     using invalid_parameter::invalid_parameter;
 };
 
+/// A force model of a scene file: `"type"` exponential_tail (Eq. 2), power_exponential
+/// (Eq. 1) or two_regime (Eq. 11), each a pdf of f = F/F̄ (dimensionless).
 using any_force = std::variant<exponential_tail_force<double>, power_exponential_force<double>, two_regime_force<double>>;
+/// A strength model of a scene file: `"type"` power_law, weibull (strengths in N),
+/// characteristic_stress, weibull_characteristic_stress (stresses in Pa, radii in m),
+/// uniform or lognormal (N).
 using any_strength = std::variant<power_law_strength<double>, weibull_strength<double>, characteristic_stress_strength<double>,
                                   weibull_characteristic_stress_strength<double>, uniform_strength<double>,
                                   lognormal_strength<double>>;
+/// The size model of a scene file: none, or `"type"` uniform_radius (radii in m).
 using any_size = std::variant<no_size_model, uniform_radius<double>>;
 
 /// A scene whose model types are chosen at run time.
 struct scene_description {
-    any_force force;
-    any_strength strength;
-    any_size size;
+    any_force force;        ///< distribution of the maximum contact force, in f = F/F̄
+    any_strength strength;  ///< distribution of the grain strength
+    any_size size;          ///< distribution of the grain size; no_size_model when the scene has none
 };
 
 namespace detail {
@@ -182,7 +188,10 @@ inline any_size parse_size(const nlohmann::json& json) {
 
 }  // namespace detail
 
-/// Builds the scene a JSON document describes; throws scene_error naming the field.
+/// Builds the scene a JSON document describes (the layout of the file comment,
+/// SI units). Throws scene_error naming the field: an unknown section, type or
+/// parameter, a missing or non-finite number, a parameter outside its model's
+/// domain, a size-dependent model without a `"size"` section.
 inline scene_description parse_scene(const nlohmann::json& json) {
     if (!json.is_object()) detail::field_reader::fail("(top level)", "must be a JSON object");
     for (const auto& item : json.items())
@@ -205,7 +214,9 @@ inline scene_description parse_scene(const nlohmann::json& json) {
     return scene;
 }
 
-/// Reads and parses a scene file; errors name the file and the field (or JSON position).
+/// Reads and parses the scene file at `path`; throws scene_error naming the file
+/// and the field (or the JSON position of a syntax error) when it cannot be
+/// opened, is not JSON, or parse_scene rejects it.
 inline scene_description read_scene_file(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw scene_error("scene: cannot open file '" + path + "'");
@@ -223,8 +234,10 @@ inline scene_description read_scene_file(const std::string& path) {
     }
 }
 
-/// P(F̄) of a run-time scene (parse_scene has rejected size-dependent models
-/// without a size model; a description built by hand is checked here too).
+/// P(F̄) of a run-time scene at the mean maximum contact force `mean_force`
+/// [N, > 0], as crushprob::crush_probability with `options`. parse_scene has
+/// rejected size-dependent models without a size model; a description built
+/// by hand is checked here too (scene_error naming `size`).
 inline probability_result<double> crush_probability(const scene_description& scene, double mean_force,
                                                     const evaluation_options<double>& options = {}) {
     return std::visit(
