@@ -46,7 +46,7 @@ for target in scene_file scene_probability readers; do
     -artifact_prefix="$fuzz_dir/crash-$target-" \
     "$scratch" "$corpus" >"$log" 2>&1 || status=$?
   # The run's size and outcome; the whole log stays in build/asan/fuzz/.
-  grep -E "^(#[0-9]+ +(INITED|DONE)|stat::number_of_executed_units|Done )" "$log" || true
+  grep -E "^(#[0-9]+[[:space:]]+(INITED|DONE)|stat::number_of_executed_units|Done )" "$log" || true
   if [ "$status" -ne 0 ]; then
     tail -n 60 "$log" >&2
     echo "fuzz_$target failed (exit $status): see $log and $fuzz_dir/crash-$target-*" >&2

@@ -3,10 +3,13 @@
 //
 // A writer thread generates the dump into a named pipe (no disk, no page
 // cache), the reader reduces it against a particle table, and the process's
-// peak resident set (VmHWM) is taken after a first pass over `contacts / 10`
-// contacts and again after a pass over `contacts`: whatever grows with the
-// contacts shows up as growth of the peak between the two. Storing even 24
-// bytes per contact would add 24 * 0.9 * contacts bytes; the test allows 8 MiB.
+// peak resident set (VmHWM) is taken after each of three passes: two over
+// `contacts / 10` contacts, then one over `contacts`. The growth from the
+// first to the second pass is what one pass costs whatever its size (0 in a
+// plain build; under AddressSanitizer, whose quarantine does not reuse freed
+// memory, the per-particle arrays of the pass, ~90 bytes per particle); the
+// large pass may grow the peak by no more than that plus 8 MiB. Storing even
+// 24 bytes per contact would add 24 * 0.9 * contacts bytes.
 //
 // Sizes (defaults 200 000 particles, 2 000 000 contacts) come from
 // CRUSHPROB_STREAM_PARTICLES and CRUSHPROB_STREAM_CONTACTS; docs/lammps.md runs
@@ -158,24 +161,30 @@ TEST(Streaming, PeakMemoryDoesNotGrowWithTheContacts) {
     }
     table.find(1);  // builds the direct lookup
 
-    const pass_result small = reduce_through_pipe(pipe, table, contacts / 10);
-    const std::size_t peak_small = peak_resident_bytes();
+    const pass_result first = reduce_through_pipe(pipe, table, contacts / 10);
+    const std::size_t peak_first = peak_resident_bytes();
+    const pass_result second = reduce_through_pipe(pipe, table, contacts / 10);
+    const std::size_t peak_second = peak_resident_bytes();
     const pass_result large = reduce_through_pipe(pipe, table, contacts);
     const std::size_t peak_large = peak_resident_bytes();
     fs::remove_all(dir);
 
-    EXPECT_EQ(small.contacts, contacts / 10);
+    EXPECT_EQ(first.contacts, contacts / 10);
+    EXPECT_EQ(second.contacts, contacts / 10);
     EXPECT_EQ(large.contacts, contacts);
     const double mib = 1024.0 * 1024.0;
+    const double per_pass = double(peak_second - peak_first) / mib;
+    const double growth = double(peak_large - peak_second) / mib;
     std::printf("[stream] %zu particles: peak RSS %.1f MiB after %zu contacts, %.1f MiB after %zu "
-                "contacts; reader thread %.3f s CPU for the %zu (%.1f ns/contact)\n",
-                particles, double(peak_small) / mib, small.contacts, double(peak_large) / mib,
-                large.contacts, large.reader_cpu_seconds, large.contacts,
+                "more (one pass costs %.1f MiB), %.1f MiB after %zu (+%.1f MiB); reader thread "
+                "%.3f s CPU for the %zu (%.1f ns/contact)\n",
+                particles, double(peak_first) / mib, first.contacts, double(peak_second) / mib,
+                second.contacts, per_pass, double(peak_large) / mib, large.contacts, growth,
+                large.reader_cpu_seconds, large.contacts,
                 1e9 * large.reader_cpu_seconds / double(large.contacts));
-    const std::size_t allowed = std::size_t(8) << 20;
-    EXPECT_LE(peak_large, peak_small + allowed)
-        << "the peak grew by " << double(peak_large - peak_small) / mib << " MiB for "
-        << (large.contacts - small.contacts) << " more contacts";
+    EXPECT_LE(growth, per_pass + 8.0)
+        << "the peak grew by " << growth << " MiB over " << large.contacts << " contacts, "
+        << "a pass over " << second.contacts << " cost " << per_pass << " MiB";
 }
 
 }  // namespace
