@@ -53,13 +53,19 @@ std::vector<double> log_grid(double lo, double hi, int n) {
     return out;
 }
 
-// ∫_x^∞ pdf at 50 digits, split at `cut` when it lies above x.
+// ∫_x^∞ pdf at 50 digits, split at `cut` when it lies above x. The finite piece
+// is mapped onto [0, 2]: on [a, b] with b − a < 2, Boost's tanh_sinh forms its
+// smallest end-point offset as min_value/diff·diff, which cpp_bin_float_50 (no
+// subnormals) can flush to zero, failing an assertion where NDEBUG is not set.
 template <class Pdf>
 reference_real integral_above(Pdf pdf, const reference_real& x, const reference_real& cut = -1) {
     boost::math::quadrature::exp_sinh<reference_real> tail;
     boost::math::quadrature::tanh_sinh<reference_real> finite;
     const reference_real tol("1e-35");
-    if (cut > x) return finite.integrate(pdf, x, cut, tol) + tail.integrate([&](reference_real t) { return pdf(t + cut); }, tol);
+    if (cut > x)
+        return finite.integrate([&, h = (cut - x) / 2](reference_real t) { return h * pdf(x + h * t); },
+                                reference_real(0), reference_real(2), tol) +
+               tail.integrate([&](reference_real t) { return pdf(t + cut); }, tol);
     return tail.integrate([&](reference_real t) { return pdf(t + x); }, tol);
 }
 
