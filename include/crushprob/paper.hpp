@@ -46,8 +46,10 @@ Real paper_constant(double as_double, long double as_long_double, const char* di
 
 namespace paper {
 
+/// \cond INTERNAL
 // One spelling of each constant gives all three forms (x, xL, "x"); undefined at the end of the file.
 #define CRUSHPROB_PAPER_PRINTED(x) ::crushprob::detail::paper_constant<Real>(x, x##L, #x)
+/// \endcond
 
 /// Eq. 1, the pdf of the per-particle maximum normal force f = F/F̄ fitted to
 /// the paper's Fig. 2: g(f) = (f + a)^b e^{−cf−d}, a = 2.6, b = 53, c = 15, d = 54.
