@@ -21,7 +21,9 @@ namespace crushprob {
 template <class Real>
 class exponential_tail_force {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// False: g(f) does not depend on the grain size.
     static constexpr bool size_conditional = false;
 
     /// \param alpha prefactor α > 0 \param beta decay rate β > 0
@@ -33,15 +35,20 @@ public:
         detail::require_non_negative("exponential_tail_force", "f_min", f_min);
     }
 
+    /// Prefactor α > 0 of g(f) = α e^{-βf} (the density at f = 0 of the form as printed).
     Real alpha() const { return alpha_; }
+    /// Decay rate β > 0, per unit normalised force.
     Real beta() const { return beta_; }
     /// Smallest normalised force where the form is valid.
     Real domain_lower() const { return f_min_; }
 
+    /// g(f) = α e^{-βf} at the normalised force f = F/F̄, evaluated as printed for
+    /// any f (also below f_min and below 0); never throws.
     Real pdf(const Real& f) const {
         using std::exp;
         return alpha_ * exp(-beta_ * f);
     }
+    /// ln g(f) = ln α − βf, for any f; never throws.
     Real log_pdf(const Real& f) const {
         using std::log;
         return log(alpha_) - beta_ * f;

@@ -22,7 +22,9 @@ namespace crushprob {
 template <class Real>
 class power_exponential_force {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// False: g(f) does not depend on the grain size.
     static constexpr bool size_conditional = false;
 
     /// \param a shift ≥ 0 \param b power ≥ 0 \param c decay rate > 0 \param d offset, finite
@@ -36,12 +38,19 @@ public:
         log_prefactor_ = c_ * a_ - d_ - (b_ + 1) * log_c_;
     }
 
+    /// Shift a ≥ 0 of the normalised force in (f+a)^b.
     Real a() const { return a_; }
+    /// Power b ≥ 0.
     Real b() const { return b_; }
+    /// Decay rate c > 0, per unit normalised force.
     Real c() const { return c_; }
+    /// Offset d (finite) in the exponent; ln of the pdf's divisor.
     Real d() const { return d_; }
+    /// Smallest normalised force of the domain: 0 (Eq. 1 holds on f ≥ 0).
     Real domain_lower() const { return Real(0); }
 
+    /// ln g(f) = b ln(f+a) − cf − d at the normalised force f = F/F̄; −∞ for f < 0
+    /// and f = +∞. Never throws.
     Real log_pdf(const Real& f) const {
         using std::log;
         // f = ∞ (a strength over a subnormal F̄) would give ∞ − ∞ below.
@@ -49,6 +58,7 @@ public:
         if (b_ == 0) return -c_ * f - d_;  // avoids 0·log(0) when a = f = 0
         return b_ * log(f + a_) - c_ * f - d_;
     }
+    /// g(f) = (f+a)^b e^{-cf-d} for f ≥ 0, 0 for f < 0 and f = +∞; never throws.
     Real pdf(const Real& f) const {
         using std::exp;
         return exp(log_pdf(f));
@@ -64,6 +74,8 @@ public:
         if (z > 0) return log_pdf(xc) - log_c_ + log_upper_incomplete_gamma_ratio(Real(b_ + 1), z);
         return log_prefactor_ + boost::math::lgamma(Real(b_ + 1));  // a = x = 0: Γ(b+1, 0) = Γ(b+1)
     }
+    /// S(x) = ∫_max(x,0)^∞ g, the exponential of log_survival(); x is a normalised
+    /// force, any value (x ≤ 0 gives the mass).
     Real survival(const Real& x) const {
         using std::exp;
         return exp(log_survival(x));

@@ -25,7 +25,9 @@ namespace crushprob {
 template <class Real>
 class tabulated_force {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// False: g(f) does not depend on the grain size.
     static constexpr bool size_conditional = false;
 
     /// \param edges bin edges, n + 1 ≥ 2 values, strictly increasing, the first ≥ 0
@@ -98,23 +100,33 @@ public:
         return tabulated_force(std::move(edges), std::move(densities), Real(tail_count) / Real(n) * rate, rate);
     }
 
+    /// The n + 1 bin edges e_0 < … < e_n, in normalised force f = F/F̄.
     const std::vector<Real>& edges() const { return edges_; }
+    /// The pdf value of each of the n bins [e_k, e_{k+1}), per unit normalised force.
     const std::vector<Real>& densities() const { return densities_; }
+    /// The tail's pdf value t at the last edge e_n, ≥ 0.
     Real tail_density() const { return tail_density_; }
+    /// The tail's decay rate β > 0, per unit normalised force.
     Real tail_rate() const { return tail_rate_; }
+    /// Smallest normalised force of the domain: 0 (the pdf is zero below e_0).
     Real domain_lower() const { return Real(0); }
 
+    /// g(f) at the normalised force f: 0 below e_0, the bin's density on [e_0, e_n),
+    /// t e^{−β(f − e_n)} from e_n on. Never throws.
     Real pdf(const Real& f) const {
         using std::exp;
         if (f < edges_.front()) return Real(0);
         if (f >= edges_.back()) return tail_density_ * exp(-tail_rate_ * (f - edges_.back()));
         return densities_[bin_of(f)];
     }
+    /// ln g(f); −∞ below e_0 and in empty bins. Never throws.
     Real log_pdf(const Real& f) const {
         using std::log;
         if (f >= edges_.back()) return log(tail_density_) - tail_rate_ * (f - edges_.back());
         return log(pdf(f));
     }
+    /// S(x) = ∫_x^∞ g, exact for the piecewise form: mass() for x ≤ e_0, linear
+    /// within a bin, (t/β) e^{−β(x − e_n)} from e_n on. Never throws.
     Real survival(const Real& x) const {
         using std::exp;
         if (x >= edges_.back()) return survival_at_edge_.back() * exp(-tail_rate_ * (x - edges_.back()));
@@ -122,13 +134,18 @@ public:
         const std::size_t k = bin_of(x);
         return survival_at_edge_[k + 1] + densities_[k] * (edges_[k + 1] - x);
     }
+    /// ln S(x), formed in log space on the tail so that it does not underflow there.
+    /// Never throws.
     Real log_survival(const Real& x) const {
         using std::log;
         if (x >= edges_.back()) return log(survival_at_edge_.back()) - tail_rate_ * (x - edges_.back());
         return log(survival(x));
     }
 
+    /// ∫_0^∞ g = Σ_k density_k (e_{k+1} − e_k) + t/β, positive.
     Real mass() const { return survival_at_edge_.front(); }
+    /// Mean normalised force ∫ f g / mass(), exact for the piecewise form (the tail
+    /// contributes (t/β)(e_n + 1/β)).
     Real mean() const {
         Real moment = 0;
         for (std::size_t k = 0; k < densities_.size(); ++k)
@@ -136,6 +153,10 @@ public:
         moment += tail_density_ / tail_rate_ * (edges_.back() + 1 / tail_rate_);
         return moment / mass();
     }
+    /// A copy with the densities and the tail density divided by mass(), so that its
+    /// mass is one.
+    /// \throws invalid_parameter if mass() overflowed to infinity (the scaled
+    /// densities are then all zero)
     tabulated_force normalised() const {
         const Real scale = 1 / mass();
         std::vector<Real> densities = densities_;

@@ -115,7 +115,9 @@ struct two_regime_terms {
 template <class Real>
 class two_regime_force {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// True: every member takes the radius index I_R ∈ [0, 1] as a trailing argument.
     static constexpr bool size_conditional = true;
 
     /// \param A1 Gaussian weight ≥ 0 \param mu Gaussian centre (in u), finite
@@ -140,16 +142,25 @@ public:
         terms_ = detail::two_regime_terms<Real>(A1, mu, sigma, A2, B2, theta_deg, u_break);
     }
 
+    /// Gaussian weight A1 ≥ 0.
     Real A1() const { return A1_; }
+    /// Gaussian centre μ, in u (dimensionless).
     Real mu() const { return mu_; }
+    /// Gaussian width σ > 0, in u.
     Real sigma() const { return sigma_; }
+    /// Exponential prefactor A2 ≥ 0.
     Real A2() const { return A2_; }
+    /// Exponential rate B2 < 0, per unit u.
     Real B2() const { return B2_; }
+    /// Rotation θ of u = f cos θ + I_R sin θ, in degrees, in (−90, 90).
     Real theta_deg() const { return theta_deg_; }
+    /// Break u_break between the Gaussian (u ≤ u_break) and exponential regimes.
     Real u_break() const { return u_break_; }
+    /// Whether this is a normalised() copy (conditional mass one at every I_R).
     bool is_normalised() const { return normalised_; }
     /// The constants of Eq. 11 in u, formed once; what the quadratures evaluate.
     const detail::two_regime_terms<Real>& terms() const { return terms_; }
+    /// Smallest normalised force of the domain: 0 (Eq. 11 holds on f ≥ 0).
     Real domain_lower() const { return Real(0); }
 
     /// f* where the regimes meet at this radius index, or −1 when every f ≥ 0 is exponential.
@@ -158,26 +169,39 @@ public:
         return f > 0 ? f : Real(-1);
     }
 
+    /// ln G(f, I_R) at the normalised force f = F/F̄ and radius index
+    /// I_R = (R − R_min)/(R_max − R_min); −∞ for f < 0. A normalised() copy
+    /// subtracts ln S(0 | I_R).
+    /// \throws invalid_parameter if radius_index is outside [0, 1] or NaN
     Real log_pdf(const Real& f, const Real& radius_index) const {
         check_index(radius_index);
         if (f < 0) return -std::numeric_limits<Real>::infinity();
         const Real value = terms_.log_pdf(terms_.u(f, radius_index));
         return normalised_ ? value - log_mass_unnormalised(radius_index) : value;
     }
+    /// G(f, I_R) = exp(log_pdf(f, I_R)); 0 for f < 0.
+    /// \throws invalid_parameter if radius_index is outside [0, 1] or NaN
     Real pdf(const Real& f, const Real& radius_index) const {
         using std::exp;
         return exp(log_pdf(f, radius_index));
     }
 
+    /// ln S(x | I_R) = ln ∫_max(x,0)^∞ G(f, I_R) df in closed form (erfc pieces
+    /// below the break, exponential above); x is a normalised force, any value.
+    /// \throws invalid_parameter if radius_index is outside [0, 1] or NaN
     Real log_survival(const Real& x, const Real& radius_index) const {
         check_index(radius_index);
         const Real value = log_survival_unnormalised(x > 0 ? x : Real(0), radius_index);
         return normalised_ ? value - log_mass_unnormalised(radius_index) : value;
     }
+    /// S(x | I_R) = exp(log_survival(x, I_R)).
+    /// \throws invalid_parameter if radius_index is outside [0, 1] or NaN
     Real survival(const Real& x, const Real& radius_index) const {
         using std::exp;
         return exp(log_survival(x, radius_index));
     }
+    /// G(x, I_R)/S(x | I_R), the decay rate of the survival at x; 0 for x < 0.
+    /// \throws invalid_parameter if radius_index is outside [0, 1] or NaN
     Real hazard(const Real& x, const Real& radius_index) const {
         using std::exp;
         return exp(log_pdf(x, radius_index) - log_survival(x, radius_index));
