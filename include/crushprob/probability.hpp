@@ -55,17 +55,28 @@ struct no_size_model {};
 /// One combination of a force model, a strength model and (optionally) a size model.
 template <class Force, class Strength, class Size = no_size_model>
 struct scene {
+    /// The floating-point type of the scene, the force model's.
     using real_type = typename Force::real_type;
+    /// The max-force model, g(f) or g(f | I_R), of the normalised force f = F/F̄.
     Force force;
+    /// The strength model, h(Φ), h(Φ | R) or Φ(R), of the crushing force Φ [N].
     Strength strength;
+    /// The size model k(I_R) of the radius index, or no_size_model.
     Size size;
 };
 
+/// A scene of a force and a strength model, without a size model; never throws.
+/// \param force max-force model of f = F/F̄
+/// \param strength strength model of Φ [N]
 template <class Force, class Strength>
 scene<Force, Strength> make_scene(Force force, Strength strength) {
     return {std::move(force), std::move(strength), no_size_model{}};
 }
 
+/// A scene of a force, a strength and a size model; never throws.
+/// \param force max-force model of f = F/F̄
+/// \param strength strength model of Φ [N]
+/// \param size size model k(I_R) of the radius index
 template <class Force, class Strength, class Size>
 scene<Force, Strength, Size> make_scene(Force force, Strength strength, Size size) {
     return {std::move(force), std::move(strength), std::move(size)};
@@ -1178,8 +1189,21 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
 /// P(F̄) over a grid of mean forces.
 template <class Real>
 struct probability_curve {
+    /// \var value
+    /// P(F̄) at each point, 0 where it underflows (probability_result::value).
+
+    /// \var log_value
+    /// ln P at each point, exact where value underflows (probability_result::log_value).
+
+    /// \var abs_error
+    /// Estimated absolute error of value at each point (probability_result::abs_error).
+
+    /// The mean forces F̄ [N] of the points, as given.
     Eigen::Array<Real, Eigen::Dynamic, 1> mean_force, value, log_value, abs_error;
+    /// Number of model evaluations each point cost.
     std::vector<std::size_t> evaluations;
+    /// Whether each point is valid (probability_result::valid: every model inside
+    /// its domain and P ≤ 1).
     std::vector<bool> valid;
 };
 

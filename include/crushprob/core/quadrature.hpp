@@ -18,11 +18,13 @@ namespace crushprob {
 /// What a quadrature returns.
 template <class Real>
 struct quadrature_result {
+    /// The integral's estimate.
     Real value = 0;
     /// Estimate of the absolute error of value.
     Real abs_error = 0;
     /// ∫|f|, the scale against which a relative tolerance is judged.
     Real l1 = 0;
+    /// Number of integrand evaluations the quadrature cost.
     std::size_t evaluations = 0;
 };
 
