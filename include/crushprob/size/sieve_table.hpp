@@ -40,6 +40,7 @@ enum class size_basis {
 template <class Real>
 class sieve_table_size : public detail::radius_span<Real> {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
 
     /// \param diameters_m     D_j [m], at least two rows, positive, finite, strictly increasing

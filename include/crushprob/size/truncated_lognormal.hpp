@@ -31,6 +31,7 @@ namespace crushprob {
 template <class Real>
 class truncated_lognormal_radius : public detail::radius_span<Real> {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
 
     /// \param log_mean μ, finite

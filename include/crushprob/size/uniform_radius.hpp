@@ -16,6 +16,7 @@ namespace crushprob {
 template <class Real>
 class uniform_radius : public detail::radius_span<Real> {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
 
     /// \param r_min Rmin > 0 [m], finite

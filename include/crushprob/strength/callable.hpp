@@ -41,11 +41,16 @@ struct no_survival {};
 template <class Real, class Pdf, class Cdf, class Survival = detail::no_survival>
 class callable_strength {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// strength_dependence::none: h(Φ) is the same for every grain size.
     static constexpr strength_dependence dependence = strength_dependence::none;
     /// Whether survival() calls a user callable (true) or is mass() - cdf (false).
     static constexpr bool has_survival = !std::is_same<Survival, detail::no_survival>::value;
 
+    /// \param pdf callable h(Φ) [1/N] of the strength Φ [N], called on [lower, upper] only
+    /// \param cdf callable ∫_lower^Φ h, called on (lower, upper) and once at upper
+    /// \param survival callable ∫_Φ^upper h, called on (lower, upper) only
     /// \param lower finite, >= 0 [N]
     /// \param upper > lower [N], may be +∞
     /// \throws invalid_parameter on bad bounds, or naming 'cdf' when cdf(upper)
@@ -182,6 +187,9 @@ private:
 };
 
 /// A callable strength without a survival callable (survival = mass - cdf).
+/// \param pdf callable h(Φ) [1/N] of the strength Φ [N], called on [lower, upper] only
+/// \param cdf callable ∫_lower^Φ h, called on (lower, upper) and once at upper
+/// \throws invalid_parameter as the callable_strength constructor does
 /// \param lower finite, >= 0 [N] \param upper > lower [N], may be +∞
 template <class Real, class Pdf, class Cdf>
 callable_strength<Real, Pdf, Cdf> make_callable_strength(Pdf pdf, Cdf cdf, Real lower,
@@ -191,6 +199,10 @@ callable_strength<Real, Pdf, Cdf> make_callable_strength(Pdf pdf, Cdf cdf, Real 
 }
 
 /// A callable strength whose survival() calls survival(Φ) = ∫_Φ^upper h.
+/// \param pdf callable h(Φ) [1/N] of the strength Φ [N], called on [lower, upper] only
+/// \param cdf callable ∫_lower^Φ h, called on (lower, upper) and once at upper
+/// \param survival callable ∫_Φ^upper h, called on (lower, upper) only
+/// \throws invalid_parameter as the callable_strength constructor does
 /// \param lower finite, >= 0 [N] \param upper > lower [N], may be +∞
 template <class Real, class Pdf, class Cdf, class Survival>
 callable_strength<Real, Pdf, Cdf, Survival> make_callable_strength(Pdf pdf, Cdf cdf,

@@ -16,7 +16,9 @@ namespace crushprob {
 template <class Real>
 class characteristic_stress_strength {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// strength_dependence::deterministic_given_radius: Φ(R) has no randomness once R is known.
     static constexpr strength_dependence dependence =
         strength_dependence::deterministic_given_radius;
 

@@ -21,7 +21,9 @@ namespace crushprob {
 template <class Real>
 class lognormal_strength {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// strength_dependence::none: h(Φ) is the same for every grain size.
     static constexpr strength_dependence dependence = strength_dependence::none;
 
     /// \param log_mean μ, the mean of ln(Φ / 1 N), finite

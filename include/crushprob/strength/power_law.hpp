@@ -26,7 +26,9 @@ namespace crushprob {
 template <class Real>
 class power_law_strength {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// strength_dependence::none: h(Φ) is the same for every grain size.
     static constexpr strength_dependence dependence = strength_dependence::none;
 
     /// \param k        prefactor [N^{-1-exponent}], positive and finite

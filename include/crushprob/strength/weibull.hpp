@@ -16,7 +16,9 @@ namespace crushprob {
 template <class Real>
 class weibull_strength {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// strength_dependence::none: h(Φ) is the same for every grain size.
     static constexpr strength_dependence dependence = strength_dependence::none;
 
     /// \param shape m > 0 (Weibull modulus)

@@ -22,7 +22,9 @@ namespace crushprob {
 template <class Real>
 class weibull_characteristic_stress_strength {
 public:
+    /// The floating-point type of arguments and results.
     using real_type = Real;
+    /// strength_dependence::conditional_on_radius: h(Φ | R), a Weibull distribution per radius R.
     static constexpr strength_dependence dependence = strength_dependence::conditional_on_radius;
 
     /// \param shape            m > 0
@@ -55,6 +57,9 @@ public:
         return Real(detail::weibull_survival(W(shape_), working_scale(radius), W(phi)));
     }
     /// Φ with cdf(Φ, R) = p [N]. \param p in [0, 1]
+    /// \param radius grain radius R [m], 0 < R < ∞
+    /// \throws invalid_parameter naming 'p' when p is outside [0, 1] or NaN, or
+    /// naming 'R' when radius is not positive and finite
     Real quantile(const Real& p, const Real& radius) const {
         detail::require_probability(model, p);
         return Real(detail::weibull_quantile(W(shape_), working_scale(radius), W(p)));
