@@ -349,6 +349,10 @@ inline Eigen::VectorXd two_regime_natural(const Eigen::VectorXd& theta) {
 /// finite and the normal matrix well conditioned. d is free, so the fitted g has
 /// mass ≈ 1 over the histogram's range.
 /// \param histogram from make_force_histogram, with at least 5 bins
+/// \param options the Levenberg–Marquardt tolerances, count weighting and
+/// reweighting of force_fit_options, the unloaded-sample split, an optional
+/// initial guess and the profile-likelihood intervals (profile_intervals,
+/// bounded by a rise of χ² of profile_delta_chi_squared)
 /// \throws fit_failed when the fit does not converge or ends at a < 0 (outside Eq. 1's domain)
 /// \throws invalid_parameter on an unusable histogram or initial guess
 inline force_fit_result<power_exponential_force<double>> fit_power_exponential(
@@ -461,6 +465,9 @@ inline force_fit_result<power_exponential_force<double>> fit_power_exponential(
 /// \param histogram from make_force_histogram
 /// \param f0 start of the tail (normalised force), ≥ 0 and below the largest sample, with
 ///        at least 3 bins lying wholly above it
+/// \param options the Levenberg–Marquardt tolerances, count weighting and
+/// reweighting of force_fit_options and an optional initial guess
+/// (separate_unloaded has no effect: the tail never reaches f = 0)
 /// \throws invalid_parameter naming f0 when it is outside the data or leaves too few bins
 /// \throws fit_failed when the fit does not converge
 inline force_fit_result<exponential_tail_force<double>> fit_exponential_tail(
@@ -529,6 +536,9 @@ inline force_fit_result<exponential_tail_force<double>> fit_exponential_tail(
 /// joint pdf of (f, I_R), which is the conditional g(f | I_R) when radii are uniform (docs/fitting.md). The iteration
 /// runs in (ln A1, μ, ln σ, ln A2, ln(−B2), θ_deg), which keeps the constructor's signs.
 /// \param histogram from make_force_radius_histogram, with more cells than 6
+/// \param options the Levenberg–Marquardt tolerances, count weighting and
+/// reweighting of force_fit_options, the unloaded-sample split, the fixed
+/// u_break (finite) and an optional initial guess
 /// \throws fit_failed when the fit does not converge
 /// \throws invalid_parameter on an unusable histogram, u_break or initial guess
 inline force_fit_result<two_regime_force<double>> fit_two_regime(const force_radius_histogram& histogram,

@@ -213,6 +213,9 @@ inline force_histogram make_force_histogram(const std::vector<double>& max_force
 /// The f edges are those make_force_histogram would choose for all samples.
 /// \param max_forces F_i [N], finite and ≥ 0
 /// \param radii R_i [m], finite and > 0, one per force, inside [radius_min, radius_max] when those are given
+/// \param options binning and normalisation as for make_force_histogram
+/// (body_bins ≥ 1, tail_start > 0), plus radius_bins ≥ 1 cells of I_R and
+/// R_min < R_max [m] (both 0: the sample's extremes)
 /// \throws invalid_parameter naming the offending sample or option
 inline force_radius_histogram make_force_radius_histogram(const std::vector<double>& max_forces,
                                                           const std::vector<double>& radii,

@@ -48,6 +48,8 @@ inline const char* to_string(fit_status status) {
 /// hands back its initial guess (or its last iterate) as if it were a result.
 class fit_failed : public computation_error {
 public:
+    /// \param status how the fit ended (any status but converged)
+    /// \param message the what() text, naming the fit and the reason
     fit_failed(fit_status status, const std::string& message) : computation_error(message), status_(status) {}
     /// Why the fit failed.
     fit_status status() const { return status_; }
@@ -185,6 +187,11 @@ bool central_difference_jacobian(Residuals& residuals, const Eigen::VectorXd& p,
 /// \param jacobian callable `bool(const Eigen::VectorXd& p, const Eigen::VectorXd& r, Eigen::MatrixXd& J)`
 ///        filling J_ij = ∂r_i/∂p_j; returns false when it cannot.
 /// \param initial starting parameters.
+/// \param options tolerances, iteration limit, initial damping and covariance
+/// scaling (least_squares_options); they are used as given, not validated.
+/// \throws invalid_parameter naming 'initial' when it is empty, or 'residuals'
+/// when they number fewer than the parameters. A fit that does not converge
+/// does not throw: it returns its status (see least_squares_result::require_converged).
 /// \return the result; parameters and covariance only when status is converged.
 template <class Residuals, class Jacobian>
 least_squares_result fit_least_squares(Residuals residuals, Jacobian jacobian, const Eigen::VectorXd& initial,

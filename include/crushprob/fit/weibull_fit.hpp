@@ -221,6 +221,9 @@ inline std::pair<double, double> weibull_mle(const weibull_log_sample& sample) {
 /// Errors come from the observed information; likelihood-ratio intervals from the profile
 /// likelihood in each parameter. See docs/fitting.md.
 /// \param strengths crushing forces Φ_i [N], finite and > 0, at least 3, not all equal
+/// \param options confidence_level in (0, 1) of the intervals, and the number
+/// (0: none) and seed of parametric-bootstrap replicates for the
+/// Anderson–Darling p-value
 /// \throws invalid_parameter naming the offending sample or option
 inline weibull_fit_result fit_weibull(const std::vector<double>& strengths, const weibull_fit_options& options = {}) {
     const char* context = "fit_weibull";
