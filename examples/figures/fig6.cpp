@@ -242,9 +242,7 @@ int main(int argc, char** argv) {
         figures::plot(out + "fig3.gp", figures::png_header(out + "fig3.png", "Fig. 3: strengths drawn vs Eq. 3", 700, 500) +
             "set xlabel 'strength [N]'\nset ylabel 'pdf [1/N]'\n"
             "plot '" + out + "fig3_strengths.csv' using 1:2:3 with yerrorbars title 'drawn', '' using 1:4 with lines lw 2 title 'Eq. 3'\n");
-        figures::plot(out + "fig4.gp", figures::png_header(out + "fig4.png", "Fig. 4: axial stress and crush rate (strength independent of size)", 900, 500) +
-            "set xlabel 'axial strain'\nset ylabel 'axial stress [MPa]'\nset y2label 'crushes per unit strain'\nset y2tics\nset ytics nomirror\n"
-            "plot '" + out + "fig4_stress_crush_rate.csv' using 1:($2/1e6) with lines lw 2 title 'axial stress', '' using 1:3 axes x1y2 with impulses title 'crush rate'\n");
+        figures::plot_stress_and_crush_rate(out, "fig4", "Fig. 4: axial stress and crush rate (strength independent of size)");
         figures::plot(out + "fig6.gp", figures::png_header(out + "fig6.png", "Fig. 6: probability of one crush vs mean max force", 900, 600) +
             "set xlabel 'mean maximum particle force [N]'\nset ylabel 'probability of one crush'\nset key top left\nset xrange [0:200]\nset yrange [0:*]\n"
             "plot '" + out + "fig6_probability.csv' using 1:10:11 with filledcurves fs transparent solid 0.2 noborder title 'binomial band (kernel empirical)', "

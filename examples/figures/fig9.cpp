@@ -194,9 +194,7 @@ int main(int argc, char** argv) {
                     crushprob::onset_mean_force(paper_scene, n_active), crushprob::onset_mean_force(kernel_scene, n_active));
         std::printf("simulation inside the binomial band of the kernel prediction up to F_mean %.4g N\n", agreed.agree_until);
 
-        figures::plot(out + "fig5.gp", figures::png_header(out + "fig5.png", "Fig. 5: axial stress and crush rate (strength a function of size)", 900, 500) +
-            "set xlabel 'axial strain'\nset ylabel 'axial stress [MPa]'\nset y2label 'crushes per unit strain'\nset y2tics\nset ytics nomirror\n"
-            "plot '" + out + "fig5_stress_crush_rate.csv' using 1:($2/1e6) with lines lw 2 title 'axial stress', '' using 1:3 axes x1y2 with impulses title 'crush rate'\n");
+        figures::plot_stress_and_crush_rate(out, "fig5", "Fig. 5: axial stress and crush rate (strength a function of size)");
         figures::plot(out + "fig9.gp", figures::png_header(out + "fig9.png", "Fig. 9: probability of one crush vs mean max force (Eq. 15)", 900, 600) +
             "set xlabel 'mean maximum particle force [N]'\nset ylabel 'probability of one crush'\nset key top left\nset xrange [0:250]\nset yrange [0:*]\n"
             "plot '" + out + "fig9_probability.csv' using 1:5:6 with filledcurves fs transparent solid 0.2 noborder title 'binomial band (kernel fit)', "

@@ -221,6 +221,14 @@ inline std::string png_header(const std::string& png, const std::string& title, 
            "set datafile separator ','\n";
 }
 
+/// Figs. 4 and 5: axial stress and crush rate against strain, from the table
+/// `crush_series::write_crush_rate` wrote to OUT/NAME_stress_crush_rate.csv.
+inline void plot_stress_and_crush_rate(const std::string& out, const std::string& name, const std::string& title) {
+    plot(out + name + ".gp", png_header(out + name + ".png", title, 900, 500) +
+         "set xlabel 'axial strain'\nset ylabel 'axial stress [MPa]'\nset y2label 'crushes per unit strain'\nset y2tics\nset ytics nomirror\n"
+         "plot '" + out + name + "_stress_crush_rate.csv' using 1:($2/1e6) with lines lw 2 title 'axial stress', '' using 1:3 axes x1y2 with impulses title 'crush rate'\n");
+}
+
 /// Counting binomial band: P ± 2 √(P(1−P)/N), the spread of a crushed fraction among N
 /// independent grains.
 inline double binomial_half_width(double p, double n) { return 2 * std::sqrt(std::max(p * (1 - p), 0.0) / n); }
