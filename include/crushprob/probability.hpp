@@ -133,20 +133,31 @@ Real sqrt_of(const Real& v) {
     return sqrt(v);
 }
 
-/// erfc(√(βΦ/F̄)). erfc(a) turns a relative error η of a into about 2a²η of
-/// its value, and a² = t reaches hundreds here: so t is formed in the working
-/// precision (long double for double) and the rounding r of a = √t in Real is
-/// taken back by one Taylor term, erfc(a + r) ≈ erfc(a) − r (2/√π) e^{−a²}.
+/// erfc(√t), t = βΦ/F̄. erfc(a) turns a relative error η of a into about
+/// 2a²η of its value, and a² = t reaches hundreds here: so t is formed in the
+/// working precision (long double for double), and the rounding r of the root
+/// a = √t in Real is taken back by the Taylor term erfc(a + r) ≈ erfc(a) −
+/// r (2/√π) e^{−a²}. Its exponential comes from erfc(a) itself:
+/// (2/√π) e^{−a²} = erfc(a) (a + √(a² + c)) with c between 4/π and 2 (the bounds
+/// of Birnbaum and of Komatsu on the Mills ratio); c = 2 misses the term by
+/// under (2 − 4/π) / (2 (a + 1.1)²) of itself, and the term is ε(a² + a) of
+/// erfc(a) at most, so that leaves under 0.4ε.
 template <class Real>
-Real erfc_of_root(const Real& beta, const Real& phi, const Real& mean_force) {
-    using std::exp;
-    using std::sqrt;
-    using W = working_precision_t<Real>;
-    const W t = W(beta) * W(phi) / W(mean_force);
-    const Real a = Real(sqrt(t));
-    const Real r = Real((t - W(a) * W(a)) / (2 * W(a)));
-    return fast_erfc(a) - r * boost::math::constants::two_div_root_pi<Real>() * exp(-a * a);
-}
+struct erfc_of_root {
+    using working = working_precision_t<Real>;
+    working t;
+    Real root, root_rounding, erfc_of_rounded_root;
+
+    erfc_of_root(const Real& beta, const Real& phi, const Real& mean_force)
+        : t(working(beta) * working(phi) / working(mean_force)), root(Real(sqrt_of(t))),
+          root_rounding(Real((t - working(root) * working(root)) / (2 * working(root)))),
+          erfc_of_rounded_root(fast_erfc(root)) {}
+
+    /// r (2/√π) e^{−a²} / erfc(a), the relative size of the Taylor term.
+    Real relative_correction() const { return root_rounding * (root + sqrt_of(Real(root * root + 2))); }
+    /// erfc(√t) with the root's rounding taken back.
+    Real value() const { return erfc_of_rounded_root * (1 - relative_correction()); }
+};
 
 template <class Force, class Real>
 Real force_log_survival(const Force& force, const Real& x, const Real& radius_index) {
@@ -1143,16 +1154,34 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
     }
     // ln(kα/β (F̄/β)^s) as a sum of logarithms: the quotients themselves may leave
     // the range of Real (α = 1e300, β = 1e-300) where their logarithms do not.
-    const Real log_prefactor = log(strength.k()) + log(force.alpha()) - log(force.beta()) +
-                               order * (log(mean_force) - log(force.beta()));
+    // Formed only off the fast path below: five logarithms are most of its cost.
+    const auto log_prefactor = [&] {
+        return Real(log(strength.k()) + log(force.alpha()) - log(force.beta()) +
+                    order * (log(mean_force) - log(force.beta())));
+    };
     Real log_value;
     if (order == Real(0.5)) {
         // Γ(1/2, t) = √π erfc(√t). Where erfc(√t_lo) is a normal number and the
         // upper end takes off at most half of it, the plain difference loses at most
         // one bit, and P is its product with constants: no logarithm of special
         // functions, no incomplete gamma.
-        const Real e_lo = detail::erfc_of_root(force.beta(), strength.lower(), mean_force);
-        const Real e_hi = detail::erfc_of_root(force.beta(), strength.upper(), mean_force);
+        const detail::erfc_of_root<Real> lower_end(force.beta(), strength.lower(), mean_force);
+        const Real e_lo = lower_end.value();
+        // erfc(√t_hi) / erfc(√t_lo) < e^{−(t_hi − t_lo)} (1 + 1/(2 t_lo)) by the bounds
+        // (2/√π) e^{−a²} / (a + √(a² + 2)) < erfc(a) < e^{−a²} / (√π a): for t_lo ≥ 1/2 and
+        // t_hi − t_lo ≥ ln 2^p + 4 (p the digits of Real) that is below ε/27, and the
+        // upper end, changing nothing, is not evaluated.
+        const Real negligible_exponent = std::numeric_limits<Real>::digits * boost::math::constants::ln_two<Real>() + 4;
+        const bool upper_end_negligible =
+            strength.upper() > strength.lower() && lower_end.t >= Real(0.5) &&
+            lower_end.t * (Real(strength.upper() / strength.lower()) - 1) >= negligible_exponent;
+        Real e_hi = 0;
+        if (upper_end_negligible) {
+            result.evaluations = 1;
+        } else {
+            const detail::erfc_of_root<Real> upper_end(force.beta(), strength.upper(), mean_force);
+            e_hi = upper_end.value();
+        }
         if (e_lo >= detail::safe_log_threshold<Real>() && e_hi <= e_lo / 2) {
             const Real value = strength.k() * force.alpha() * boost::math::constants::root_pi<Real>() *
                                sqrt(Real(mean_force / force.beta())) / force.beta() * (e_lo - e_hi);
@@ -1163,9 +1192,9 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
                 return result;
             }
             // The product left the range of Real (extreme α or β): its logarithm has not.
-            log_value = log_prefactor + log(boost::math::constants::root_pi<Real>()) + log(e_lo - e_hi);
+            log_value = log_prefactor() + log(boost::math::constants::root_pi<Real>()) + log(e_lo - e_hi);
         } else {
-            log_value = log_prefactor +
+            log_value = log_prefactor() +
                         log(boost::math::constants::root_pi<Real>()) +
                         log_erfc_difference(Real(sqrt(t_lo)), Real(sqrt(t_hi)));
         }
@@ -1180,7 +1209,7 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
             log_gamma_difference =
                 log_diff_exp(log_upper_incomplete_gamma(order, t_lo), log_upper_incomplete_gamma(order, t_hi));
         }
-        log_value = log_prefactor + log_gamma_difference;
+        log_value = log_prefactor() + log_gamma_difference;
     }
     detail::finish(result, Real(0), log_value, detail::closed_form_error(log_value));
     return result;
