@@ -128,6 +128,11 @@ Real log_of(const Real& v) {
     return log(v);
 }
 template <class Real>
+Real exp_of(const Real& v) {
+    using std::exp;
+    return exp(v);
+}
+template <class Real>
 Real sqrt_of(const Real& v) {
     using std::sqrt;
     return sqrt(v);
@@ -211,6 +216,12 @@ struct bound_force {
     /// e^{ln S(x) − shift}, for integrands scaled by e^{shift}; `inverse_scale` is
     /// e^{−shift} where that is a normal number, else 0 (models that can form S
     /// without its logarithm use it).
+    /// g(x) e^{−shift}, for integrands scaled by e^{shift}.
+    Real scaled_pdf(const Real& x, const Real& shift) const {
+        using std::exp;
+        const Real v = log_pdf(x);
+        return v == -std::numeric_limits<Real>::infinity() ? Real(0) : Real(exp(v - shift));
+    }
     Real scaled_survival(const Real& x, const Real& shift, const Real& inverse_scale) const {
         using std::exp;
         (void)inverse_scale;
@@ -259,13 +270,39 @@ struct force_at<power_exponential_force<Real>, Real> : bound_force<power_exponen
     using bound_force<power_exponential_force<Real>, Real>::model;
     Real log_c;
     int order;  // b + 1 when it is an integer the sum serves, else 0
+    // b when it is an integer from 1 to 64, else 0; ln of the largest Real; and the
+    // range of x + a where (x + a)^b stays within half the exponent range, so that
+    // with an exponential factor in [e^{−(log_max − 1)}, e^{log_max/2}] the product
+    // overflows nowhere and the exponential underflows nowhere.
+    int power;
+    Real log_max, power_base_min, power_base_max;
+    integer_gamma_ratio_polynomial<Real> gamma_ratio;
     force_at(const power_exponential_force<Real>& m, const Real& radius_index)
         : bound_force<power_exponential_force<Real>, Real>(m, radius_index), log_c(log_of(m.c())),
-          order(is_integer_gamma_order(Real(m.b() + 1)) ? static_cast<int>(m.b() + 1) : 0) {}
+          order(is_integer_gamma_order(Real(m.b() + 1)) ? static_cast<int>(m.b() + 1) : 0),
+          power(m.b() >= 1 && m.b() <= 64 && is_integer_gamma_order(m.b()) ? static_cast<int>(m.b()) : 0),
+          log_max(log_of(boost::math::tools::max_value<Real>())),
+          power_base_min(power > 0 ? exp_of(Real(-log_max / 2 / power)) : Real(0)),
+          power_base_max(power > 0 ? exp_of(Real(log_max / 2 / power)) : Real(0)), gamma_ratio(order) {}
+    /// g(x) e^{−shift} = (x + a)^b e^{−cx−d−shift}, for an integer b by repeated
+    /// squaring: one exponential and no logarithm at a node. Its rounding, under
+    /// bε for the power, is below the ε b |ln(x + a)| of the log-space form, whose
+    /// bound log_term_magnitude gives; out of range, the log-space form.
+    Real scaled_pdf(const Real& x, const Real& shift) const {
+        using std::exp;
+        const Real y = x + model.a();
+        const Real exponent = -model.c() * x - model.d() - shift;
+        if (power > 0 && x >= 0 && y >= power_base_min && y <= power_base_max && exponent > 1 - log_max &&
+            exponent < log_max / 2)
+            return integer_power(y, power) * exp(exponent);
+        return bound_force<power_exponential_force<Real>, Real>::scaled_pdf(x, shift);
+    }
     Real log_survival(const Real& x) const {
         const Real xc = x > 0 ? x : Real(0);
         const Real z = model.c() * (xc + model.a());
-        if (order > 0 && z > 0 && model.b() > 0) return model.log_pdf(xc) - log_c + log_upper_gamma_ratio_integer(order, z);
+        if (order > 0 && z > 0 && model.b() > 0)
+            return model.log_pdf(xc) - log_c +
+                   (gamma_ratio.order() > 0 ? gamma_ratio.log_value(z) : log_upper_gamma_ratio_integer(order, z));
         return model.log_survival(x);
     }
     /// b ln(x + a), cx and d: each carries its rounding into ln g (|d| reaches 1e4).
@@ -713,9 +750,7 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
             if constexpr (direct) {
                 return g.pdf(x) * inverse_scale * cdf;
             } else {
-                const Real log_value = g.log_pdf(x);
-                if (log_value == -inf) return Real(0);
-                return exp(log_value - shift) * cdf;
+                return g.scaled_pdf(x, shift) * cdf;
             }
         }
     };

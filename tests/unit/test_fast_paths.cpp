@@ -203,6 +203,24 @@ TEST(FastPaths, FiniteSumOfTheIncompleteGammaMatchesBoostAtFiftyDigits) {
     }
 }
 
+TEST(FastPaths, IncompleteGammaPolynomialMatchesBoostAtFiftyDigits) {
+    for (int n : {1, 2, 3, 4, 5, 7, 8, 9, 54, 64}) {
+        const crushprob::detail::integer_gamma_ratio_polynomial<reference_real> wide(n);
+        const crushprob::detail::integer_gamma_ratio_polynomial<double> narrow(n);
+        ASSERT_EQ(wide.order(), n);
+        for (double z : {0.01, 0.5, 1.0, 10.0, 47.0, 54.0, 60.0, 63.0, 999.0, 1e5, 1e200}) {
+            const reference_real zz(z);
+            const reference_real boost = crushprob::log_upper_incomplete_gamma_ratio(reference_real(n), zz);
+            EXPECT_LT(static_cast<double>(abs(wide.log_value(zz) - boost)), 1e-44) << "n = " << n << ", z = " << z;
+            const double in_double = narrow.log_value(z);
+            EXPECT_LT(std::abs(in_double - static_cast<double>(boost)), 8 * 2.2e-16 * (1 + std::abs(in_double)))
+                << "n = " << n << ", z = " << z;
+        }
+    }
+    EXPECT_EQ(crushprob::detail::integer_gamma_ratio_polynomial<double>(0).order(), 0);
+    EXPECT_EQ(crushprob::detail::integer_gamma_ratio_polynomial<double>(65).order(), 0);
+}
+
 TEST(FastPaths, LongDoubleAndFiftyDigitsRunTheSamePaths) {
     for (double f : {20.0, 150.0}) {
         const auto ref7 = crush_probability(eq7<reference_real>(), reference_real(f), options(reference_real("1e-30")));

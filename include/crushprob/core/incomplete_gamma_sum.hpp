@@ -10,7 +10,9 @@
 
 #include <boost/math/tools/precision.hpp>
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 namespace crushprob {
 namespace detail {
@@ -45,6 +47,51 @@ Real log_upper_gamma_ratio_integer(int n, const Real& z) {
     }
     return log(sum);
 }
+
+/// R(n, z) = Σ_{j<n} c_j w^j, w = 1/z, c_j = (n−1)!/(n−1−j)!, as a polynomial
+/// with its coefficients formed once, for the many z of one order: the loop above
+/// is a chain of n dependent multiplications (each waits for the last), where
+/// four Horner chains in w⁴ run side by side. For z ≥ 1 every partial sum is
+/// at most R(n, 1) < e (n−1)!, in range for n ≤ max_order; every coefficient and
+/// w are positive, so the sum loses nothing to cancellation. Below z = 1 the loop.
+template <class Real>
+class integer_gamma_ratio_polynomial {
+public:
+    /// Largest order it holds (63! is 2e87: far inside double's range).
+    static constexpr int max_order = 64;
+
+    /// Serves nothing (orders() is 0) unless 1 ≤ n ≤ max_order.
+    explicit integer_gamma_ratio_polynomial(int n) : order_(n >= 1 && n <= max_order ? n : 0) {
+        Real c = 1;
+        for (int j = 0; j < order_; ++j) {
+            coefficient_[static_cast<std::size_t>(j)] = c;
+            c *= Real(order_ - 1 - j);
+        }
+    }
+    /// The order n it serves, 0 for none.
+    int order() const { return order_; }
+    /// ln R(n, z) for z > 0.
+    Real log_value(const Real& z) const {
+        using std::log;
+        if (!(z >= 1)) return log_upper_gamma_ratio_integer(order_, z);
+        const Real w = 1 / z, w2 = w * w, w4 = w2 * w2;
+        // Coefficients past n − 1 are zero, so whole groups of four can be taken.
+        Real h0 = 0, h1 = 0, h2 = 0, h3 = 0;
+        for (int group = (order_ + 3) / 4 - 1; group >= 0; --group) {
+            const Real* c = &coefficient_[static_cast<std::size_t>(4 * group)];
+            h0 = h0 * w4 + c[0];
+            h1 = h1 * w4 + c[1];
+            h2 = h2 * w4 + c[2];
+            h3 = h3 * w4 + c[3];
+        }
+        // h_k = Σ_i c_{4i+k} w^{4i}; R = Σ_k w^k h_k.
+        return log(Real(h0 + w * h1 + w2 * (h2 + w * h3)));
+    }
+
+private:
+    int order_;
+    std::array<Real, max_order> coefficient_{};
+};
 
 }  // namespace detail
 }  // namespace crushprob

@@ -56,6 +56,19 @@ Real fast_erfc(const Real& x) {
     return boost::math::erfc(x);
 }
 
+/// y^n for an integer n ≥ 1 by repeated squaring: about 2 log2 n multiplications,
+/// with a relative rounding error under (n − 1)ε. The caller keeps y^n in range.
+template <class Real>
+Real integer_power(const Real& y, int n) {
+    Real result = 1, square = y;
+    for (;;) {
+        if (n & 1) result *= square;
+        n >>= 1;
+        if (n == 0) return result;
+        square *= square;
+    }
+}
+
 /// Values at or above this are normal numbers whose logarithm loses nothing.
 template <class Real>
 Real safe_log_threshold() {
