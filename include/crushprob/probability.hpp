@@ -276,14 +276,13 @@ struct force_at<power_exponential_force<Real>, Real> : bound_force<power_exponen
     // overflows nowhere and the exponential underflows nowhere.
     int power;
     Real log_max, power_base_min, power_base_max;
-    integer_gamma_ratio_polynomial<Real> gamma_ratio;
     force_at(const power_exponential_force<Real>& m, const Real& radius_index)
         : bound_force<power_exponential_force<Real>, Real>(m, radius_index), log_c(log_of(m.c())),
           order(is_integer_gamma_order(Real(m.b() + 1)) ? static_cast<int>(m.b() + 1) : 0),
           power(m.b() >= 1 && m.b() <= 64 && is_integer_gamma_order(m.b()) ? static_cast<int>(m.b()) : 0),
           log_max(log_of(boost::math::tools::max_value<Real>())),
           power_base_min(power > 0 ? exp_of(Real(-log_max / 2 / power)) : Real(0)),
-          power_base_max(power > 0 ? exp_of(Real(log_max / 2 / power)) : Real(0)), gamma_ratio(order) {}
+          power_base_max(power > 0 ? exp_of(Real(log_max / 2 / power)) : Real(0)) {}
     /// g(x) e^{−shift} = (x + a)^b e^{−cx−d−shift}, for an integer b by repeated
     /// squaring: one exponential and no logarithm at a node. Its rounding, under
     /// bε for the power, is below the ε b |ln(x + a)| of the log-space form, whose
@@ -302,7 +301,8 @@ struct force_at<power_exponential_force<Real>, Real> : bound_force<power_exponen
         const Real z = model.c() * (xc + model.a());
         if (order > 0 && z > 0 && model.b() > 0)
             return model.log_pdf(xc) - log_c +
-                   (gamma_ratio.order() > 0 ? gamma_ratio.log_value(z) : log_upper_gamma_ratio_integer(order, z));
+                   (model.survival_sum().order() > 0 ? model.survival_sum().log_value(z)
+                                                      : log_upper_gamma_ratio_integer(order, z));
         return model.log_survival(x);
     }
     /// b ln(x + a), cx and d: each carries its rounding into ln g (|d| reaches 1e4).

@@ -8,6 +8,8 @@
 /// Every term is positive, so the sum loses nothing to cancellation, and it
 /// needs neither ln Γ(n) nor a continued fraction: a few multiplications per term.
 
+#include <crushprob/core/working_precision.hpp>
+
 #include <boost/math/tools/precision.hpp>
 
 #include <array>
@@ -54,18 +56,21 @@ Real log_upper_gamma_ratio_integer(int n, const Real& z) {
 /// four Horner chains in w⁴ run side by side. For z ≥ 1 every partial sum is
 /// at most R(n, 1) < e (n−1)!, in range for n ≤ max_order; every coefficient and
 /// w are positive, so the sum loses nothing to cancellation. Below z = 1 the loop.
+/// Coefficients and sum are carried in the working precision (long double for
+/// double): c_j and w^j each gather j roundings, which in double would reach
+/// 50ε at Eq. 1's order 54.
 template <class Real>
 class integer_gamma_ratio_polynomial {
 public:
     /// Largest order it holds (63! is 2e87: far inside double's range).
     static constexpr int max_order = 64;
 
-    /// Serves nothing (orders() is 0) unless 1 ≤ n ≤ max_order.
+    /// Serves nothing (order() is 0) unless 1 ≤ n ≤ max_order.
     explicit integer_gamma_ratio_polynomial(int n) : order_(n >= 1 && n <= max_order ? n : 0) {
-        Real c = 1;
+        working c = 1;
         for (int j = 0; j < order_; ++j) {
             coefficient_[static_cast<std::size_t>(j)] = c;
-            c *= Real(order_ - 1 - j);
+            c *= working(order_ - 1 - j);
         }
     }
     /// The order n it serves, 0 for none.
@@ -74,11 +79,11 @@ public:
     Real log_value(const Real& z) const {
         using std::log;
         if (!(z >= 1)) return log_upper_gamma_ratio_integer(order_, z);
-        const Real w = 1 / z, w2 = w * w, w4 = w2 * w2;
+        const working w = 1 / working(z), w2 = w * w, w4 = w2 * w2;
         // Coefficients past n − 1 are zero, so whole groups of four can be taken.
-        Real h0 = 0, h1 = 0, h2 = 0, h3 = 0;
+        working h0 = 0, h1 = 0, h2 = 0, h3 = 0;
         for (int group = (order_ + 3) / 4 - 1; group >= 0; --group) {
-            const Real* c = &coefficient_[static_cast<std::size_t>(4 * group)];
+            const working* c = &coefficient_[static_cast<std::size_t>(4 * group)];
             h0 = h0 * w4 + c[0];
             h1 = h1 * w4 + c[1];
             h2 = h2 * w4 + c[2];
@@ -89,8 +94,9 @@ public:
     }
 
 private:
+    using working = working_precision_t<Real>;
     int order_;
-    std::array<Real, max_order> coefficient_{};
+    std::array<working, max_order> coefficient_{};
 };
 
 }  // namespace detail

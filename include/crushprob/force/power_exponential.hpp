@@ -5,6 +5,7 @@
 /// The shifted power-exponential g(f) = (f+a)^b e^{-cf-d} of the paper's Eq. 1.
 
 #include <crushprob/core/error.hpp>
+#include <crushprob/core/incomplete_gamma_sum.hpp>
 #include <crushprob/core/special_functions.hpp>
 
 #include <cmath>
@@ -36,6 +37,8 @@ public:
         using std::log;
         log_c_ = log(c_);
         log_prefactor_ = c_ * a_ - d_ - (b_ + 1) * log_c_;
+        if (detail::is_integer_gamma_order(Real(b_ + 1)) && b_ + 1 <= detail::integer_gamma_ratio_polynomial<Real>::max_order)
+            survival_sum_ = detail::integer_gamma_ratio_polynomial<Real>(static_cast<int>(b_ + 1));
     }
 
     /// Shift a ≥ 0 of the normalised force in (f+a)^b.
@@ -71,6 +74,7 @@ public:
         const Real z = c_ * (xc + a_);
         // z beyond Real (x = Φ/F̄ for a subnormal F̄): the survival is e^{−z}-small, ln S = −∞.
         if (!(boost::math::isfinite)(z)) return -std::numeric_limits<Real>::infinity();
+        if (z > 0 && b_ > 0 && survival_sum_.order() > 0) return log_pdf(xc) - log_c_ + survival_sum_.log_value(z);
         if (z > 0) return log_pdf(xc) - log_c_ + log_upper_incomplete_gamma_ratio(Real(b_ + 1), z);
         return log_prefactor_ + boost::math::lgamma(Real(b_ + 1));  // a = x = 0: Γ(b+1, 0) = Γ(b+1)
     }
@@ -97,6 +101,10 @@ public:
         return a_ * exp(log_upper_incomplete_gamma_ratio(Real(b_ + 2), z) -
                         log_upper_incomplete_gamma_ratio(Real(b_ + 1), z)) - a_;
     }
+    /// The finite sum of Γ(b+1, z) as a polynomial in 1/z, for an integer b + 1 of
+    /// at most 64 (order() 0 otherwise): the survival's incomplete gamma in a few
+    /// dozen multiply-adds, with its coefficients formed once, here.
+    const detail::integer_gamma_ratio_polynomial<Real>& survival_sum() const { return survival_sum_; }
     /// A copy with mass one: d shifted by ln(mass).
     power_exponential_force normalised() const {
         return power_exponential_force(a_, b_, c_, d_ + log_survival(Real(0)));
@@ -106,6 +114,7 @@ private:
     Real a_, b_, c_, d_;
     Real log_c_;
     Real log_prefactor_;
+    detail::integer_gamma_ratio_polynomial<Real> survival_sum_{0};
 };
 
 }  // namespace crushprob
