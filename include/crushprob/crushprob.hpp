@@ -2,7 +2,8 @@
 #define CRUSHPROB_CRUSHPROB_HPP
 
 /// \file
-/// Umbrella header: every core model and the composition into P(F̄).
+/// Umbrella header: every core model, the composition into P(F̄), and the
+/// paper's models with their printed constants (crushprob/paper.hpp).
 /// Optional headers (GSL-backed fits, JSON scene files, data readers) are not included.
 
 #include <crushprob/core/error.hpp>
@@ -14,6 +15,7 @@
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/tabulated.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/paper.hpp>
 #include <crushprob/probability.hpp>
 #include <crushprob/size/sieve_table.hpp>
 #include <crushprob/size/truncated_lognormal.hpp>

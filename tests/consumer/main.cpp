@@ -1,13 +1,12 @@
 // A consumer of the installed package: finds crushprob with find_package and
-// computes the paper's Eq. 8 at F̄ = 40 N.
+// computes the paper's Eq. 8 at F̄ = 40 N from the installed crushprob/paper.hpp.
 #include <crushprob/crushprob.hpp>
 
 #include <cmath>
 #include <cstdio>
 
 int main() {
-    const auto scene = crushprob::make_scene(crushprob::exponential_tail_force<double>(247, 3.77, 2),
-                                             crushprob::power_law_strength<double>(0.0395, -0.5, 160, 640));
+    const auto scene = crushprob::paper::eq8_scene();
     const auto p = crushprob::crush_probability(scene, 40.0);
     std::printf("P(40 N) = %.15g (valid: %d)\n", p.value, int(p.valid));
     // shared/paper/NOTES.md: 5.9440861665464e-7
