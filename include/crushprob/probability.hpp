@@ -755,17 +755,10 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
         }
     };
     // The end term mass·S(x_hi), scaled like the integrand: closed form, or for a
-    // user pdf a quadrature whose error joins the total.
+    // user pdf a quadrature whose error joins the total, taken after the panels.
     Real tail = 0, tail_error = 0;
-    if (x_hi < inf) {
-        if constexpr (has_direct_pdf<ForceAt, Real>::value) {
-            const auto t = g.tail(x_hi, Real(tolerance / 4));
-            evaluations += t.evaluations;
-            if (t.value > 0) {
-                tail = LogSpace ? Real(exp(log(t.value) - shift)) : Real(t.value * inverse_scale);
-                tail_error = tail * (t.abs_error / t.value);
-            }
-        } else {
+    if constexpr (!has_direct_pdf<ForceAt, Real>::value) {
+        if (x_hi < inf) {
             tail = exp(g.log_survival(x_hi) - shift);
             ++evaluations;
         }
@@ -797,6 +790,31 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
         }
     }
     panels.refine(f, tolerance, tail, Real(truncation + tail_error));
+    if constexpr (has_direct_pdf<ForceAt, Real>::value) {
+        // A user pdf's tail ∫_{x_hi}^∞ g is an exp–sinh quadrature, needed only to
+        // tol/8 of the whole sum, not of itself (deep in the tail it is e^{−600} of
+        // the panels): first at 1e-3 of itself, again at what the sum asks where
+        // its reported error is above that share.
+        if (x_hi < inf) {
+            auto take_tail = [&](const Real& relative_tolerance) {
+                const auto t = g.tail(x_hi, relative_tolerance);
+                evaluations += t.evaluations;
+                tail = tail_error = 0;
+                if (t.value > 0) {
+                    tail = LogSpace ? Real(exp(log(t.value) - shift)) : Real(t.value * inverse_scale);
+                    tail_error = tail * (t.abs_error / t.value);
+                }
+            };
+            const Real share = tolerance / 8;
+            const Real first_tolerance = Real(1e-3) > share ? Real(1e-3) : share;
+            take_tail(first_tolerance);
+            const Real total = panels.value() + tail;
+            if (tail_error > share * total && first_tolerance > share) {
+                const Real needed = tail > 0 ? Real(share * total / tail) : share;
+                take_tail(needed < share ? share : needed < first_tolerance ? needed : share);
+            }
+        }
+    }
     const Real sum = panels.value() + tail;
     out.evaluations = evaluations;
     if constexpr (LogSpace) {
