@@ -163,6 +163,23 @@ TEST(PaperFactories, FiftyDigitConstantsAreThePrintedDecimalsNotTheNearestDouble
     EXPECT_EQ(crushprob::paper::dem_radii<R>().radius_min(), R("0.001"));
 }
 
+TEST(PaperFactories, AsDoubleConstantsAreTheDoublesInAnyPrecision) {
+    using crushprob::paper::as_double;
+    const auto g1 = crushprob::paper::eq1_force<R, as_double>();
+    EXPECT_EQ(g1.a(), R(2.6));
+    EXPECT_NE(g1.a(), R("2.6"));
+    EXPECT_EQ((crushprob::paper::eq2_force<R, as_double>().beta()), R(3.77));
+    EXPECT_EQ((crushprob::paper::eq3_strength<R, as_double>().k()), R(0.0395));
+    EXPECT_EQ((crushprob::paper::eq11_force<R, as_double>().theta_deg()), R(-41.6));
+    EXPECT_EQ((crushprob::paper::dem_radii<R, as_double>().radius_min()), R(1e-3));
+    EXPECT_EQ((crushprob::paper::eq2_force<long double, as_double>().beta()), static_cast<long double>(3.77));
+    EXPECT_NE((crushprob::paper::eq2_force<long double, as_double>().beta()), 3.77L);
+    // The scenes pass the choice on to their models.
+    EXPECT_EQ((crushprob::paper::eq15_scene<R, as_double>().force.A2()), R(20.3));
+    EXPECT_EQ((crushprob::paper::eq7_scene<R, as_double>().force.a()), R(2.6));
+    EXPECT_EQ((crushprob::paper::eq8_scene<R, as_double>().strength.k()), R(0.0395));
+}
+
 TEST(PaperFactories, PrintedMassesMatchTheNotes) {
     // NOTES.md: Eq. 1 has mass 0.399790 over f ≥ 0, Eq. 2 puts 0.0348 above f = 2, Eq. 3 integrates to 0.99928.
     EXPECT_LT(relative(eq1_survival(crushprob::paper::eq1_force<R>(), R(0)), 0.399790), 1e-6);

@@ -6,6 +6,7 @@
 #include <crushprob/force/exponential_tail.hpp>
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/paper.hpp>
 #include <crushprob/probability.hpp>
 #include <crushprob/size/uniform_radius.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>
@@ -25,21 +26,19 @@ using crushprob_test::throws_naming;
 
 namespace {
 
+// The paper's models with the double constants in every precision: the
+// 50-digit references then solve the problem the double code solves.
+using crushprob::paper::as_double;
 template <class Real>
-auto eq3() { return crushprob::power_law_strength<Real>(Real(0.0395), Real(-0.5), Real(160), Real(640)); }
+auto eq3() { return crushprob::paper::eq3_strength<Real, as_double>(); }
 template <class Real>
-auto eq7_scene() {
-    return crushprob::make_scene(crushprob::power_exponential_force<Real>(Real(2.6), Real(53), Real(15), Real(54)), eq3<Real>());
-}
+auto eq7_scene() { return crushprob::paper::eq7_scene<Real, as_double>(); }
 template <class Real>
-auto eq8_scene() { return crushprob::make_scene(crushprob::exponential_tail_force<Real>(Real(247), Real(3.77), Real(2)), eq3<Real>()); }
+auto eq8_scene() { return crushprob::paper::eq8_scene<Real, as_double>(); }
 template <class Real>
-auto eq11() { return crushprob::two_regime_force<Real>(Real(0.74), Real(0.40), Real(0.34), Real(20.3), Real(-4.67), Real(-41.6), Real(0.9)); }
+auto eq11() { return crushprob::paper::eq11_force<Real, as_double>(); }
 template <class Real>
-auto eq15_scene() {
-    return crushprob::make_scene(eq11<Real>(), crushprob::characteristic_stress_strength<Real>(Real(40e6)),
-                                 crushprob::uniform_radius<Real>(Real(1e-3), Real(2e-3)));
-}
+auto eq15_scene() { return crushprob::paper::eq15_scene<Real, as_double>(); }
 
 template <class Real>
 crushprob::evaluation_options<Real> reference_options() {
