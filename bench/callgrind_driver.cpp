@@ -2,6 +2,8 @@
 // 300 N, `passes` times, at the given tolerance, for counting instructions.
 //   callgrind_driver none|eq7|eq8|eq15|eq13|call TOLERANCE PASSES
 // "none" builds the scenes and evaluates nothing: the start-up cost to subtract.
+// The paper's models are typed out here rather than taken from paper.hpp:
+// callgrind_compare.sh compiles this file against the headers of older commits.
 
 #include <crushprob/force/callable.hpp>
 #include <crushprob/force/exponential_tail.hpp>
