@@ -216,12 +216,6 @@ struct bound_force {
     /// e^{ln S(x) − shift}, for integrands scaled by e^{shift}; `inverse_scale` is
     /// e^{−shift} where that is a normal number, else 0 (models that can form S
     /// without its logarithm use it).
-    /// g(x) e^{−shift}, for integrands scaled by e^{shift}.
-    Real scaled_pdf(const Real& x, const Real& shift) const {
-        using std::exp;
-        const Real v = log_pdf(x);
-        return v == -std::numeric_limits<Real>::infinity() ? Real(0) : Real(exp(v - shift));
-    }
     Real scaled_survival(const Real& x, const Real& shift, const Real& inverse_scale) const {
         using std::exp;
         (void)inverse_scale;
@@ -237,6 +231,25 @@ struct bound_force {
         return (boost::math::isfinite)(v) ? Real(abs(v)) : Real(0);
     }
 };
+
+/// g(x) e^{−shift}, for integrands scaled by e^{shift}: the force's own form
+/// where it has one (scaled_pdf), else from its ln g.
+template <class ForceAt, class Real, class = void>
+struct has_scaled_pdf : std::false_type {};
+template <class ForceAt, class Real>
+struct has_scaled_pdf<ForceAt, Real,
+                      std::void_t<decltype(std::declval<const ForceAt&>().scaled_pdf(Real(0), Real(0)))>>
+    : std::true_type {};
+template <class ForceAt, class Real>
+Real scaled_pdf(const ForceAt& g, const Real& x, const Real& shift) {
+    using std::exp;
+    if constexpr (has_scaled_pdf<ForceAt, Real>::value) {
+        return g.scaled_pdf(x, shift);
+    } else {
+        const Real v = g.log_pdf(x);
+        return v == -std::numeric_limits<Real>::infinity() ? Real(0) : Real(exp(v - shift));
+    }
+}
 
 template <class Force, class Real, class = void>
 struct has_direct_pdf : std::false_type {};
@@ -294,7 +307,8 @@ struct force_at<power_exponential_force<Real>, Real> : bound_force<power_exponen
         if (power > 0 && x >= 0 && y >= power_base_min && y <= power_base_max && exponent > 1 - log_max &&
             exponent < log_max / 2)
             return integer_power(y, power) * exp(exponent);
-        return bound_force<power_exponential_force<Real>, Real>::scaled_pdf(x, shift);
+        const Real v = this->log_pdf(x);
+        return v == -std::numeric_limits<Real>::infinity() ? Real(0) : Real(exp(v - shift));
     }
     Real log_survival(const Real& x) const {
         const Real xc = x > 0 ? x : Real(0);
@@ -750,7 +764,7 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
             if constexpr (direct) {
                 return g.pdf(x) * inverse_scale * cdf;
             } else {
-                return g.scaled_pdf(x, shift) * cdf;
+                return scaled_pdf(g, x, shift) * cdf;
             }
         }
     };
