@@ -2,12 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
+#endif
+
+// The AVX2 pair loop is compiled for x86-64 with GCC or Clang through a
+// function target attribute and chosen at run time (docs/dem.md), so the
+// default build stays portable.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CRUSHPROB_DEM_AVX2 1
+#include <immintrin.h>
+#else
+#define CRUSHPROB_DEM_AVX2 0
 #endif
 
 namespace crushprob::dem {
@@ -112,6 +124,33 @@ int thread_number() {
 #endif
 }
 
+int team_size() {
+#ifdef _OPENMP
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
+
+bool cpu_has_avx2() {
+#if CRUSHPROB_DEM_AVX2
+    return __builtin_cpu_supports("avx2");
+#else
+    return false;
+#endif
+}
+
+// Thread t of `threads` computes pairs [begin, end): an even split of the
+// pair list, on multiples of four for the vector loop.
+std::pair<std::size_t, std::size_t> pair_range(std::size_t pairs, int t, int threads) {
+    auto bound = [&](int k) {
+        return k == threads ? pairs
+                            : (pairs * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads)) &
+                                  ~std::size_t{3};
+    };
+    return {bound(t), bound(t + 1)};
+}
+
 double damping_term(double alpha, double force, double v) {
     const double term = std::copysign(alpha * std::fabs(force), v);
     return v != 0 ? term : 0.0;
@@ -194,7 +233,10 @@ simulation::simulation(const checkpoint& state, const contact_law& law, const ru
     max_normal_force_ = state.max_normal_force;
     x0_ = state.x0, y0_ = state.y0, z0_ = state.z0;
     pair_first_ = state.pair_first, pair_j_ = state.pair_j;
-    history_ = state.history, result_ = state.result;
+    shear_x_.resize(pairs), shear_y_.resize(pairs), shear_z_.resize(pairs);
+    for (std::size_t p = 0; p < pairs; ++p)
+        shear_x_[p] = state.history[p].s[0], shear_y_[p] = state.history[p].s[1], shear_z_[p] = state.history[p].s[2];
+    result_ = state.result;
     index_second_members();
     steps_ = state.steps, builds_ = state.builds, crushed_total_ = state.crushed;
     check_finite_or_throw();
@@ -212,13 +254,16 @@ simulation::checkpoint simulation::save_checkpoint() const {
     state.max_normal_force = max_normal_force_;
     state.x0 = x0_, state.y0 = y0_, state.z0 = z0_;
     state.pair_first = pair_first_, state.pair_j = pair_j_;
-    state.history = history_, state.result = result_;
+    state.history.resize(shear_x_.size());
+    for (std::size_t p = 0; p < shear_x_.size(); ++p) state.history[p] = {{shear_x_[p], shear_y_[p], shear_z_[p]}};
+    state.result = result_;
     return state;
 }
 
 simulation::simulation(const std::vector<particle_spec>& particles, const box_walls& walls,
                        const contact_law& law, const run_settings& settings, unstarted)
-    : law_(law), k_(law), settings_(settings), dt_(settings.timestep), walls_(walls) {
+    : law_(law), k_(law), settings_(settings), dt_(settings.timestep), walls_(walls),
+      avx2_(settings.allow_avx2 && cpu_has_avx2()) {
     validate_law(law_);
     for (int w = 0; w < 6; ++w) {
         require_finite("wall position[" + std::to_string(w) + "]", walls_.position[w]);
@@ -368,13 +413,13 @@ bool simulation::in_crush_zone(std::size_t i) const {
 namespace {
 std::vector<keyed_shear> collect_history(const std::vector<std::uint32_t>& first,
                                          const std::vector<std::uint32_t>& js,
-                                         const std::vector<std::int64_t>& ids,
-                                         const std::vector<double>& hist_flat) {
+                                         const std::vector<std::int64_t>& ids, const std::vector<double>& sx,
+                                         const std::vector<double>& sy, const std::vector<double>& sz) {
     std::vector<keyed_shear> out;
     const std::size_t n = first.empty() ? 0 : first.size() - 1;
     for (std::size_t i = 0; i < n; ++i)
         for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
-            const double* s = &hist_flat[3 * p];
+            const double s[3] = {sx[p], sy[p], sz[p]};
             if (s[0] == 0 && s[1] == 0 && s[2] == 0) continue;
             const std::uint32_t j = js[p];
             const double orient = ids[i] < ids[j] ? 1.0 : -1.0;
@@ -387,11 +432,7 @@ std::vector<keyed_shear> collect_history(const std::vector<std::uint32_t>& first
 }  // namespace
 
 void simulation::build_neighbour_list() {
-    static_assert(sizeof(pair_history) == 3 * sizeof(double), "pair_history is three doubles");
-    std::vector<double> flat(3 * history_.size());
-    for (std::size_t p = 0; p < history_.size(); ++p)
-        for (int a = 0; a < 3; ++a) flat[3 * p + a] = history_[p].s[a];
-    const std::vector<keyed_shear> saved = collect_history(pair_first_, pair_j_, id_, flat);
+    const std::vector<keyed_shear> saved = collect_history(pair_first_, pair_j_, id_, shear_x_, shear_y_, shear_z_);
 
     const std::size_t n = size();
     const double r_max = *std::max_element(radius_.begin(), radius_.end());
@@ -487,8 +528,8 @@ void simulation::build_neighbour_list() {
 
     const std::size_t pairs = pair_j_.size();
     index_second_members();
-    history_.assign(pairs, pair_history{{0, 0, 0}});
-    result_.assign(pairs, pair_result{0, 0, 0, 0, 0, 0, 0, 0});
+    shear_x_.assign(pairs, 0.0), shear_y_.assign(pairs, 0.0), shear_z_.assign(pairs, 0.0);
+    result_.assign(pairs, pair_result{});
     if (!saved.empty())
 #pragma omp parallel for num_threads(threads) schedule(static)
         for (long long ii = 0; ii < count; ++ii) {
@@ -501,7 +542,7 @@ void simulation::build_neighbour_list() {
                     [](const keyed_shear& a, std::uint64_t k) { return a.key < k; });
                 if (it == saved.end() || it->key != key) continue;
                 const double orient = id_[i] < id_[j] ? 1.0 : -1.0;
-                for (int a = 0; a < 3; ++a) history_[p].s[a] = orient * it->s[a];
+                shear_x_[p] = orient * it->s[0], shear_y_[p] = orient * it->s[1], shear_z_[p] = orient * it->s[2];
             }
         }
 
@@ -516,9 +557,13 @@ void simulation::index_second_members() {
     for (std::size_t p = 0; p < pairs; ++p) ++j_first_[pair_j_[p] + 1];
     for (std::size_t i = 0; i < n; ++i) j_first_[i + 1] += j_first_[i];
     j_pairs_.resize(pairs);
+    pair_i_.resize(pairs);
     std::vector<std::uint32_t> fill(j_first_.begin(), j_first_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) j_pairs_[fill[pair_j_[p]]++] = p;
+        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
+            j_pairs_[fill[pair_j_[p]]++] = p;
+            pair_i_[p] = static_cast<std::uint32_t>(i);
+        }
 }
 
 // ---------------------------------------------------------------------------
@@ -579,6 +624,10 @@ void simulation::gather(std::size_t i, double f[3], double t[3], double& max_nor
 // The pair loop's inputs and outputs as raw pointers: the compiler cannot
 // prove that the vectors' buffers do not alias each other and would
 // otherwise reload them every iteration. Valid until the next rebuild.
+//
+// The loop runs over pairs (not rows), so that four consecutive pairs can be
+// computed at once by the AVX2 loop; every pair writes only its own slots,
+// so any split of the pairs between threads gives the same bits.
 struct simulation::pair_kernel {
     const double* __restrict x;
     const double* __restrict y;
@@ -591,62 +640,239 @@ struct simulation::pair_kernel {
     const double* __restrict wz;
     const double* __restrict rad;
     const double* __restrict mass;
-    const std::uint32_t* __restrict first;
+    const std::uint32_t* __restrict is;
     const std::uint32_t* __restrict js;
-    pair_history* __restrict history;
+    double* __restrict hx;
+    double* __restrict hy;
+    double* __restrict hz;
     pair_result* __restrict result;
     effective_contact k;
     bool viscous;
+    bool avx2;
     double shear_dt;
 
-    // The forces of row i's pairs into their slots; true if an overlap is
-    // too deep for the linear contact. Inlined: as a call it cost 3.5 % more
-    // instructions per step (callgrind, docs/dem.md).
-    [[gnu::always_inline]] bool row(std::size_t i) const {
-        bool too_deep = false;
-        const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-        for (std::uint32_t p = first[i], end = first[i + 1]; p < end; ++p) {
-            const std::uint32_t j = js[p];
-            const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
-            const double rj = rad[j];
-            const double rsum = ri + rj;
-            const double d2 = dx * dx + dy * dy + dz * dz;
-            pair_result& out = result[p];
-            if (d2 >= rsum * rsum) {
-                // A contact that opens forgets its shear spring. Test the
-                // spring rather than the flag: after a rebuild the flags
-                // are fresh but transferred springs are not.
-                double* s = history[p].s;
-                if (s[0] != 0 || s[1] != 0 || s[2] != 0) s[0] = s[1] = s[2] = 0;
-                // An open pair's slot holds zeros, so the gather sums it
-                // without a (mispredicted) branch.
-                if (out.in_contact) out = pair_result{0, 0, 0, 0, 0, 0, 0, 0};
-                continue;
-            }
-            const double dist = std::sqrt(d2);
-            const double inv = 1.0 / dist;
-            contact_kinematics c;
-            c.nx = dx * inv, c.ny = dy * inv, c.nz = dz * inv;
-            c.overlap = rsum - dist;
-            if (c.overlap > diverged_overlap_ratio * std::min(ri, rj)) too_deep = true;
-            const double sx = ri * wx[i] + rj * wx[j];
-            const double sy = ri * wy[i] + rj * wy[j];
-            const double sz = ri * wz[i] + rj * wz[j];
-            c.vx = vx[j] - vx[i] - (sy * c.nz - sz * c.ny);
-            c.vy = vy[j] - vy[i] - (sz * c.nx - sx * c.nz);
-            c.vz = vz[j] - vz[i] - (sx * c.ny - sy * c.nx);
-            c.reduced_mass = viscous ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
-            c.dt = shear_dt;
-            const contact_force f = ball_contact(k, c, history[p].s);
-            out.fx = f.fx, out.fy = f.fy, out.fz = f.fz;
-            out.cx = f.cx, out.cy = f.cy, out.cz = f.cz;
-            out.normal = f.normal;
-            out.in_contact = 1;
+    // Pair p's force into its slot; true if the overlap is too deep for the
+    // linear contact.
+    [[gnu::always_inline]] bool pair(std::size_t p) const {
+        const std::uint32_t i = is[p], j = js[p];
+        const double ri = rad[i], rj = rad[j];
+        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+        const double rsum = ri + rj;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        pair_result& out = result[p];
+        if (d2 >= rsum * rsum) {
+            // A contact that opens forgets its shear spring, and an open
+            // pair's slot holds zeros, so the gather sums it without a
+            // (mispredicted) branch.
+            hx[p] = hy[p] = hz[p] = 0.0;
+            out = pair_result{};
+            return false;
         }
+        const double dist = std::sqrt(d2);
+        const double inv = 1.0 / dist;
+        contact_kinematics c;
+        c.nx = dx * inv, c.ny = dy * inv, c.nz = dz * inv;
+        c.overlap = rsum - dist;
+        const bool too_deep = c.overlap > diverged_overlap_ratio * std::min(ri, rj);
+        const double sx = ri * wx[i] + rj * wx[j];
+        const double sy = ri * wy[i] + rj * wy[j];
+        const double sz = ri * wz[i] + rj * wz[j];
+        c.vx = vx[j] - vx[i] - (sy * c.nz - sz * c.ny);
+        c.vy = vy[j] - vy[i] - (sz * c.nx - sx * c.nz);
+        c.vz = vz[j] - vz[i] - (sx * c.ny - sy * c.nx);
+        c.reduced_mass = viscous ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
+        c.dt = shear_dt;
+        double s[3] = {hx[p], hy[p], hz[p]};
+        const contact_force f = ball_contact(k, c, s);
+        hx[p] = s[0], hy[p] = s[1], hz[p] = s[2];
+        out = pair_result{};
+        out.fx = f.fx, out.fy = f.fy, out.fz = f.fz;
+        out.cx = f.cx, out.cy = f.cy, out.cz = f.cz;
+        out.normal = f.normal;
+        out.in_contact = 1;
+        return too_deep;
+    }
+
+#if CRUSHPROB_DEM_AVX2
+    bool pairs_avx2(std::size_t begin, std::size_t end) const;
+#endif
+
+    // Pairs [begin, end); true if an overlap is too deep.
+    [[gnu::always_inline]] bool pairs(std::size_t begin, std::size_t end) const {
+#if CRUSHPROB_DEM_AVX2
+        if (avx2) return pairs_avx2(begin, end);
+#endif
+        bool too_deep = false;
+        for (std::size_t p = begin; p < end; ++p)
+            if (pair(p)) too_deep = true;
         return too_deep;
     }
 };
 
+#if CRUSHPROB_DEM_AVX2
+namespace {
+// Four pairs at once: the same operations in the same order as pair() and
+// ball_contact(), lane by lane (no FMA: target "avx2" alone does not
+// contract a * b + c), so the same bits. The branches of the scalar code
+// become blends; the two rare ones (the exact rescale of a shear spring
+// whose normal turned by more than 1e-2 rad, and sliding) are computed only
+// when a lane in contact needs them.
+#define CRUSHPROB_DEM_AVX2_FN __attribute__((target("avx2"), always_inline)) inline
+// The masked form with every lane on: the same instruction, but GCC 12
+// flags the unmasked intrinsic's undefined source as maybe-uninitialized.
+CRUSHPROB_DEM_AVX2_FN __m256d gather4(const double* base, __m128i index) {
+    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, index, all, 8);
+}
+// mask ? a : b
+CRUSHPROB_DEM_AVX2_FN __m256d select4(__m256d mask, __m256d a, __m256d b) { return _mm256_blendv_pd(b, a, mask); }
+CRUSHPROB_DEM_AVX2_FN __m256d dot4(__m256d ax, __m256d ay, __m256d az, __m256d bx, __m256d by, __m256d bz) {
+    return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(ax, bx), _mm256_mul_pd(ay, by)), _mm256_mul_pd(az, bz));
+}
+// Rows a, b, c, d (one quantity each, four pairs) into four records of four.
+CRUSHPROB_DEM_AVX2_FN void transpose4(__m256d a, __m256d b, __m256d c, __m256d d, __m256d out[4]) {
+    const __m256d ab_lo = _mm256_unpacklo_pd(a, b), ab_hi = _mm256_unpackhi_pd(a, b);
+    const __m256d cd_lo = _mm256_unpacklo_pd(c, d), cd_hi = _mm256_unpackhi_pd(c, d);
+    out[0] = _mm256_permute2f128_pd(ab_lo, cd_lo, 0x20);
+    out[1] = _mm256_permute2f128_pd(ab_hi, cd_hi, 0x20);
+    out[2] = _mm256_permute2f128_pd(ab_lo, cd_lo, 0x31);
+    out[3] = _mm256_permute2f128_pd(ab_hi, cd_hi, 0x31);
+}
+#undef CRUSHPROB_DEM_AVX2_FN
+}  // namespace
+
+__attribute__((target("avx2"))) bool simulation::pair_kernel::pairs_avx2(std::size_t begin,
+                                                                          std::size_t end) const {
+    static_assert(sizeof(pair_result) == 8 * sizeof(double) && offsetof(pair_result, in_contact) == 7 * sizeof(double),
+                  "pair_result is written as two rows of four doubles");
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+    const __m256d sign_bit = _mm256_set1_pd(-0.0);
+    // in_contact = 1 and zero padding, as the bits of the record's last double
+    const __m256d flag_bits = _mm256_castsi256_pd(_mm256_set1_epi64x(1));
+    const __m256d ratio = _mm256_set1_pd(diverged_overlap_ratio), small_turn = _mm256_set1_pd(1e-4);
+    const __m256d kn = _mm256_set1_pd(k.ball_normal), ks = _mm256_set1_pd(k.ball_shear);
+    const __m256d mu = _mm256_set1_pd(k.ball_friction);
+    const __m256d gn = _mm256_set1_pd(k.viscous_normal_rate), gt = _mm256_set1_pd(k.viscous_tangential_rate);
+    const __m256d dt = _mm256_set1_pd(shear_dt);
+    __m256d deep = zero;
+    std::size_t p = begin;
+    for (; p + 4 <= end; p += 4) {
+        const __m128i vi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(is + p));
+        const __m128i vj = _mm_loadu_si128(reinterpret_cast<const __m128i*>(js + p));
+        const __m256d ri = gather4(rad, vi), rj = gather4(rad, vj);
+        const __m256d dx = _mm256_sub_pd(gather4(x, vj), gather4(x, vi));
+        const __m256d dy = _mm256_sub_pd(gather4(y, vj), gather4(y, vi));
+        const __m256d dz = _mm256_sub_pd(gather4(z, vj), gather4(z, vi));
+        const __m256d rsum = _mm256_add_pd(ri, rj);
+        const __m256d d2 = dot4(dx, dy, dz, dx, dy, dz);
+        // !(d2 >= rsum^2), as the scalar test (a NaN counts as a contact)
+        const __m256d contact = _mm256_cmp_pd(d2, _mm256_mul_pd(rsum, rsum), _CMP_NGE_UQ);
+        pair_result* out = result + p;
+        if (_mm256_movemask_pd(contact) == 0) {
+            _mm256_storeu_pd(hx + p, zero), _mm256_storeu_pd(hy + p, zero), _mm256_storeu_pd(hz + p, zero);
+            for (int l = 0; l < 4; ++l) {
+                _mm256_storeu_pd(reinterpret_cast<double*>(out + l), zero);
+                _mm256_storeu_pd(reinterpret_cast<double*>(out + l) + 4, zero);
+            }
+            continue;
+        }
+        const __m256d dist = _mm256_sqrt_pd(d2);
+        const __m256d inv = _mm256_div_pd(one, dist);
+        const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv), nz = _mm256_mul_pd(dz, inv);
+        const __m256d overlap = _mm256_sub_pd(rsum, dist);
+        deep = _mm256_or_pd(
+            deep, _mm256_and_pd(contact, _mm256_cmp_pd(overlap, _mm256_mul_pd(ratio, _mm256_min_pd(rj, ri)),
+                                                       _CMP_GT_OQ)));
+        const __m256d sx = _mm256_add_pd(_mm256_mul_pd(ri, gather4(wx, vi)), _mm256_mul_pd(rj, gather4(wx, vj)));
+        const __m256d sy = _mm256_add_pd(_mm256_mul_pd(ri, gather4(wy, vi)), _mm256_mul_pd(rj, gather4(wy, vj)));
+        const __m256d sz = _mm256_add_pd(_mm256_mul_pd(ri, gather4(wz, vi)), _mm256_mul_pd(rj, gather4(wz, vj)));
+        const __m256d cvx = _mm256_sub_pd(_mm256_sub_pd(gather4(vx, vj), gather4(vx, vi)),
+                                          _mm256_sub_pd(_mm256_mul_pd(sy, nz), _mm256_mul_pd(sz, ny)));
+        const __m256d cvy = _mm256_sub_pd(_mm256_sub_pd(gather4(vy, vj), gather4(vy, vi)),
+                                          _mm256_sub_pd(_mm256_mul_pd(sz, nx), _mm256_mul_pd(sx, nz)));
+        const __m256d cvz = _mm256_sub_pd(_mm256_sub_pd(gather4(vz, vj), gather4(vz, vi)),
+                                          _mm256_sub_pd(_mm256_mul_pd(sx, ny), _mm256_mul_pd(sy, nx)));
+        __m256d reduced_mass = zero;
+        if (viscous) {
+            const __m256d mi = gather4(mass, vi), mj = gather4(mass, vj);
+            reduced_mass = _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj));
+        }
+        // ball_contact()
+        const __m256d vn = dot4(cvx, cvy, cvz, nx, ny, nz);
+        const __m256d vtx = _mm256_sub_pd(cvx, _mm256_mul_pd(vn, nx));
+        const __m256d vty = _mm256_sub_pd(cvy, _mm256_mul_pd(vn, ny));
+        const __m256d vtz = _mm256_sub_pd(cvz, _mm256_mul_pd(vn, nz));
+        const __m256d normal =
+            _mm256_sub_pd(_mm256_mul_pd(kn, overlap), _mm256_mul_pd(_mm256_mul_pd(reduced_mass, gn), vn));
+        __m256d hsx = _mm256_loadu_pd(hx + p), hsy = _mm256_loadu_pd(hy + p), hsz = _mm256_loadu_pd(hz + p);
+        {
+            const __m256d sn = dot4(hsx, hsy, hsz, nx, ny, nz);
+            const __m256d turned = _mm256_cmp_pd(sn, zero, _CMP_NEQ_UQ);
+            const __m256d before = dot4(hsx, hsy, hsz, hsx, hsy, hsz);
+            const __m256d px = _mm256_sub_pd(hsx, _mm256_mul_pd(sn, nx));
+            const __m256d py = _mm256_sub_pd(hsy, _mm256_mul_pd(sn, ny));
+            const __m256d pz = _mm256_sub_pd(hsz, _mm256_mul_pd(sn, nz));
+            const __m256d lost = _mm256_mul_pd(sn, sn);
+            const __m256d slight = _mm256_cmp_pd(lost, _mm256_mul_pd(small_turn, before), _CMP_LT_OQ);
+            const __m256d keep = _mm256_add_pd(one, _mm256_div_pd(_mm256_mul_pd(half, lost), before));
+            __m256d qx = _mm256_mul_pd(px, keep), qy = _mm256_mul_pd(py, keep), qz = _mm256_mul_pd(pz, keep);
+            const __m256d exact = _mm256_andnot_pd(slight, _mm256_and_pd(turned, contact));
+            if (_mm256_movemask_pd(exact) != 0) {
+                const __m256d after = dot4(px, py, pz, px, py, pz);
+                const __m256d keep_exact = _mm256_sqrt_pd(_mm256_div_pd(before, after));
+                const __m256d positive = _mm256_cmp_pd(after, zero, _CMP_GT_OQ);
+                qx = select4(slight, qx, select4(positive, _mm256_mul_pd(px, keep_exact), px));
+                qy = select4(slight, qy, select4(positive, _mm256_mul_pd(py, keep_exact), py));
+                qz = select4(slight, qz, select4(positive, _mm256_mul_pd(pz, keep_exact), pz));
+            }
+            hsx = select4(turned, qx, hsx), hsy = select4(turned, qy, hsy), hsz = select4(turned, qz, hsz);
+        }
+        hsx = _mm256_add_pd(hsx, _mm256_mul_pd(vtx, dt));
+        hsy = _mm256_add_pd(hsy, _mm256_mul_pd(vty, dt));
+        hsz = _mm256_add_pd(hsz, _mm256_mul_pd(vtz, dt));
+        const __m256d dashpot = _mm256_mul_pd(reduced_mass, gt);
+        __m256d ftx = _mm256_add_pd(_mm256_mul_pd(ks, hsx), _mm256_mul_pd(dashpot, vtx));
+        __m256d fty = _mm256_add_pd(_mm256_mul_pd(ks, hsy), _mm256_mul_pd(dashpot, vty));
+        __m256d ftz = _mm256_add_pd(_mm256_mul_pd(ks, hsz), _mm256_mul_pd(dashpot, vtz));
+        const __m256d limit = _mm256_mul_pd(mu, _mm256_andnot_pd(sign_bit, normal));
+        const __m256d ft2 = dot4(ftx, fty, ftz, ftx, fty, ftz);
+        const __m256d sliding = _mm256_cmp_pd(ft2, _mm256_mul_pd(limit, limit), _CMP_GT_OQ);
+        if (_mm256_movemask_pd(_mm256_and_pd(sliding, contact)) != 0) {
+            const __m256d scale = _mm256_div_pd(limit, _mm256_sqrt_pd(ft2));
+            const __m256d cx = _mm256_mul_pd(ftx, scale), cy = _mm256_mul_pd(fty, scale),
+                          cz = _mm256_mul_pd(ftz, scale);
+            hsx = select4(sliding, _mm256_div_pd(_mm256_sub_pd(cx, _mm256_mul_pd(dashpot, vtx)), ks), hsx);
+            hsy = select4(sliding, _mm256_div_pd(_mm256_sub_pd(cy, _mm256_mul_pd(dashpot, vty)), ks), hsy);
+            hsz = select4(sliding, _mm256_div_pd(_mm256_sub_pd(cz, _mm256_mul_pd(dashpot, vtz)), ks), hsz);
+            ftx = select4(sliding, cx, ftx), fty = select4(sliding, cy, fty), ftz = select4(sliding, cz, ftz);
+        }
+        // open pairs: spring and slot to zero
+        _mm256_storeu_pd(hx + p, _mm256_and_pd(contact, hsx));
+        _mm256_storeu_pd(hy + p, _mm256_and_pd(contact, hsy));
+        _mm256_storeu_pd(hz + p, _mm256_and_pd(contact, hsz));
+        const __m256d minus_normal = _mm256_xor_pd(normal, sign_bit);
+        const __m256d fx = _mm256_add_pd(_mm256_mul_pd(minus_normal, nx), ftx);
+        const __m256d fy = _mm256_add_pd(_mm256_mul_pd(minus_normal, ny), fty);
+        const __m256d fz = _mm256_add_pd(_mm256_mul_pd(minus_normal, nz), ftz);
+        const __m256d cx = _mm256_sub_pd(_mm256_mul_pd(ny, ftz), _mm256_mul_pd(nz, fty));
+        const __m256d cy = _mm256_sub_pd(_mm256_mul_pd(nz, ftx), _mm256_mul_pd(nx, ftz));
+        const __m256d cz = _mm256_sub_pd(_mm256_mul_pd(nx, fty), _mm256_mul_pd(ny, ftx));
+        __m256d first[4], second[4];
+        transpose4(_mm256_and_pd(contact, fx), _mm256_and_pd(contact, fy), _mm256_and_pd(contact, fz),
+                   _mm256_and_pd(contact, cx), first);
+        transpose4(_mm256_and_pd(contact, cy), _mm256_and_pd(contact, cz), _mm256_and_pd(contact, normal),
+                   _mm256_and_pd(contact, flag_bits), second);
+        for (int l = 0; l < 4; ++l) {
+            _mm256_storeu_pd(reinterpret_cast<double*>(out + l), first[l]);
+            _mm256_storeu_pd(reinterpret_cast<double*>(out + l) + 4, second[l]);
+        }
+    }
+    bool too_deep = _mm256_movemask_pd(deep) != 0;
+    for (; p < end; ++p)
+        if (pair(p)) too_deep = true;
+    return too_deep;
+}
+#endif
 
 // The per-particle arrays of a step as raw pointers (see pair_kernel).
 // Valid until the next rebuild.
@@ -716,10 +942,11 @@ simulation::particle_kernel simulation::particle_kernel_now() {
 }
 
 simulation::pair_kernel simulation::pair_kernel_now(double shear_dt) {
-    return {x_.data(),     y_.data(),      z_.data(),         vx_.data(),     vy_.data(),      vz_.data(),
-            wx_.data(),    wy_.data(),     wz_.data(),        radius_.data(), mass_.data(),    pair_first_.data(),
-            pair_j_.data(), history_.data(), result_.data(), k_,             law_.damping == damping_mode::viscous,
-            shear_dt};
+    return {x_.data(),        y_.data(),        z_.data(),        vx_.data(),     vy_.data(),
+            vz_.data(),       wx_.data(),       wy_.data(),       wz_.data(),     radius_.data(),
+            mass_.data(),     pair_i_.data(),   pair_j_.data(),   shear_x_.data(), shear_y_.data(),
+            shear_z_.data(),  result_.data(),   k_,               law_.damping == damping_mode::viscous,
+            avx2_,            shear_dt};
 }
 
 void simulation::compute_forces(double shear_dt) {
@@ -727,11 +954,12 @@ void simulation::compute_forces(double shear_dt) {
     const long long count = static_cast<long long>(size());
     const pair_kernel pairs = pair_kernel_now(shear_dt);
     const particle_kernel particles = particle_kernel_now();
-#pragma omp parallel num_threads(settings_.threads)
+    const std::size_t pair_count = pair_j_.size();
+#pragma omp parallel num_threads(settings_.threads) reduction(max : too_deep)
     {
-#pragma omp for schedule(static) reduction(max : too_deep)
-        for (long long ii = 0; ii < count; ++ii)
-            if (pairs.row(static_cast<std::size_t>(ii))) too_deep = 1;
+        const auto range = pair_range(pair_count, thread_number(), team_size());
+        if (pairs.pairs(range.first, range.second)) too_deep = 1;
+#pragma omp barrier
 #pragma omp for schedule(static)
         for (long long ii = 0; ii < count; ++ii) particles.accelerate(*this, static_cast<std::size_t>(ii));
     }
@@ -858,6 +1086,7 @@ void simulation::run_without_crushing(std::int64_t steps) {
             double& my_max_d2 = thread_max_d2[stride * static_cast<std::size_t>(thread_number())];
             const particle_kernel particles = particle_kernel_now();
             const pair_kernel pairs = pair_kernel_now(dt_);
+            const auto my_pairs = pair_range(pair_j_.size(), thread_number(), team_size());
             if (!resume_after_rebuild) {
                 double max_d2 = 0;
                 bool finite = true;
@@ -899,10 +1128,7 @@ void simulation::run_without_crushing(std::int64_t steps) {
                         ++steps_;
                     }
                 }
-                bool deep = false;
-#pragma omp for schedule(static) nowait
-                for (long long ii = 0; ii < count; ++ii)
-                    if (pairs.row(static_cast<std::size_t>(ii))) deep = true;
+                const bool deep = pairs.pairs(my_pairs.first, my_pairs.second);
                 if (deep) {
 #pragma omp atomic write
                     too_deep = 1;
@@ -991,17 +1217,18 @@ void simulation::remove_particles(const std::vector<std::size_t>& indices) {
     for (std::size_t i = 0; i < keep.size(); ++i)
         if (keep[i]) new_index[i] = next++;
     std::vector<std::uint32_t> first(size() + 1, 0), js;
-    std::vector<pair_history> hist;
+    std::vector<double> hx, hy, hz;
     for (std::size_t i = 0; i < keep.size(); ++i) {
         if (!keep[i]) continue;
         for (std::uint32_t p = old_first[i]; p < old_first[i + 1]; ++p) {
             if (!keep[old_j[p]]) continue;
             js.push_back(new_index[old_j[p]]);
-            hist.push_back(history_[p]);
+            hx.push_back(shear_x_[p]), hy.push_back(shear_y_[p]), hz.push_back(shear_z_[p]);
         }
         first[new_index[i] + 1] = static_cast<std::uint32_t>(js.size());
     }
-    pair_first_.swap(first), pair_j_.swap(js), history_.swap(hist);
+    pair_first_.swap(first), pair_j_.swap(js);
+    shear_x_.swap(hx), shear_y_.swap(hy), shear_z_.swap(hz);
     build_neighbour_list();
 }
 
@@ -1130,7 +1357,7 @@ double simulation::elastic_energy() const {
             const double d = std::sqrt((x_[j] - x_[i]) * (x_[j] - x_[i]) + (y_[j] - y_[i]) * (y_[j] - y_[i]) +
                                        (z_[j] - z_[i]) * (z_[j] - z_[i]));
             const double overlap = radius_[i] + radius_[j] - d;
-            const double* s = history_[p].s;
+            const double s[3] = {shear_x_[p], shear_y_[p], shear_z_[p]};
             e += 0.5 * k_.ball_normal * overlap * overlap;
             e += 0.5 * k_.ball_shear * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
         }

@@ -60,6 +60,9 @@ struct run_settings {
     /// Only for tests of the divergence diagnosis: accept a timestep above
     /// the stability limit.
     bool allow_unstable_timestep = false;
+    /// Use the AVX2 pair loop when the CPU has it (chosen at run time; the
+    /// same bits as the portable loop, tested). False forces the portable one.
+    bool allow_avx2 = true;
 };
 
 /// The reference timestep factor of the issue: dt = 0.12 sqrt(m_min / k_n)
@@ -94,10 +97,13 @@ public:
     struct pair_history {
         double s[3];
     };
-    /// A neighbour pair's contact force of the last evaluation.
+    /// A neighbour pair's contact force of the last evaluation. 64 bytes, one
+    /// cache line: the vector pair loop writes it as two 32-byte stores, with
+    /// the flag's word (in_contact and the padding) as 1 or 0.
     struct pair_result {
         double fx, fy, fz, cx, cy, cz, normal;
         std::uint8_t in_contact;
+        std::uint8_t padding[7];
     };
 
     /// Everything the next step depends on, in the kernel's internal order
@@ -250,12 +256,16 @@ private:
     double radius_scale_at_build_ = 1, radius_scale_ = 1, max_reference_radius_ = 0;
 
     // half neighbour list in compressed rows; j_first_/j_pairs_ list the
-    // pairs in which a particle is the second member
-    std::vector<std::uint32_t> pair_first_, pair_j_, j_first_, j_pairs_;
-    std::vector<pair_history> history_;
+    // pairs in which a particle is the second member; pair_i_ is every
+    // pair's first member (the pair loop runs over pairs, not rows).
+    std::vector<std::uint32_t> pair_first_, pair_j_, pair_i_, j_first_, j_pairs_;
+    // shear springs, one array per component (the vector pair loop loads
+    // four pairs' x components at once)
+    std::vector<double> shear_x_, shear_y_, shear_z_;
     std::vector<pair_result> result_;
 
     std::int64_t steps_ = 0, builds_ = 0, crushed_total_ = 0;
+    bool avx2_ = false;  ///< the AVX2 pair loop: allowed by the settings and the CPU has it
     double crush_margin_ = 0;
     bool crushing_enabled_ = false;
     std::vector<crush_event> pending_events_;
