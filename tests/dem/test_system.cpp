@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <set>
@@ -100,6 +101,65 @@ TEST(System, ResultsDoNotDependOnTheThreadCount) {
     }
     ASSERT_GT(one.coordination(), 3.0);
     EXPECT_TRUE(same_state(one, two));
+}
+
+namespace {
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+// Every field of two checkpoints, bit for bit (memcmp, so -0 differs from 0).
+bool same_checkpoint(const dem::simulation::checkpoint& a, const dem::simulation::checkpoint& b) {
+    bool same = std::memcmp(&a.walls, &b.walls, sizeof a.walls) == 0 && a.steps == b.steps &&
+                a.builds == b.builds && same_bits(a.particles, b.particles) && same_bits(a.pair_first, b.pair_first) &&
+                same_bits(a.pair_j, b.pair_j) && same_bits(a.history, b.history) && same_bits(a.result, b.result);
+    for (auto field : {&dem::simulation::checkpoint::ax, &dem::simulation::checkpoint::ay,
+                       &dem::simulation::checkpoint::az, &dem::simulation::checkpoint::alx,
+                       &dem::simulation::checkpoint::aly, &dem::simulation::checkpoint::alz,
+                       &dem::simulation::checkpoint::max_normal_force})
+        same = same && same_bits(a.*field, b.*field);
+    return same;
+}
+}  // namespace
+
+// The AVX2 pair loop (chosen at run time) and the portable one give the same
+// bits, on 1 and 2 threads, in both damping modes. Random shear springs,
+// neither tangent to the contact nor small, put lanes into every branch of
+// the contact law in the first steps: the exact rescale of a spring whose
+// contact turned by more than 1e-2 rad, sliding, and open pairs whose spring
+// must be forgotten.
+TEST(System, VectorPairLoopGivesTheSameBitsAsThePortableOne) {
+    auto sample = dem_test::small_jammed_sample(400, 0.02, 5, 1);
+    dem::simulation::checkpoint state = sample->save_checkpoint();
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    for (auto& h : state.history)
+        for (double& s : h.s) s = 2e-5 * unit(rng);
+    for (const dem::damping_mode mode : {dem::damping_mode::local, dem::damping_mode::viscous}) {
+        dem::contact_law law = sample->law();
+        law.damping = mode;
+        law.viscous_normal_rate = 2e5;
+        law.viscous_tangential_rate = 1e5;
+        dem::run_settings portable;
+        portable.timestep = sample->timestep();
+        portable.allow_avx2 = false;
+        dem::run_settings vector = portable;
+        vector.allow_avx2 = true;
+        dem::run_settings vector_two = vector;
+        vector_two.threads = 2;
+        dem::simulation a(state, law, portable), b(state, law, vector), c(state, law, vector_two);
+        ASSERT_FALSE(a.uses_avx2());
+        if (!b.uses_avx2()) GTEST_SKIP() << "this CPU has no AVX2: only the portable pair loop runs here";
+        for (auto* sim : {&a, &b, &c}) {
+            sim->set_wall_velocity(dem::z_min, 0.2);
+            sim->set_wall_velocity(dem::z_max, -0.2);
+            sim->run(30);
+        }
+        ASSERT_GT(a.coordination(), 3.0);
+        EXPECT_TRUE(same_checkpoint(a.save_checkpoint(), b.save_checkpoint())) << "damping mode " << int(mode);
+        EXPECT_TRUE(same_checkpoint(a.save_checkpoint(), c.save_checkpoint())) << "damping mode " << int(mode);
+    }
 }
 
 // run(N) fuses one step's gather and half-kick with the next step's drift inside

@@ -183,6 +183,9 @@ public:
     /// run() takes its one-region path.
     bool crushing_enabled() const { return crushing_enabled_; }
     std::size_t neighbour_pairs() const { return pair_j_.size(); }
+    /// True when the pair loop runs the AVX2 code (run_settings::allow_avx2
+    /// and a CPU that has it).
+    bool uses_avx2() const { return avx2_; }
 
     /// Mean of the two z-wall normal forces over the x–y cross-section [Pa],
     /// compression positive.
