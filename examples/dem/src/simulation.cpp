@@ -140,9 +140,9 @@ bool cpu_has_avx2() {
 #endif
 }
 
-// Thread t of `threads` computes pairs [begin, end): an even split of the
-// pair list, on multiples of four for the vector loop.
-std::pair<std::size_t, std::size_t> pair_range(std::size_t pairs, int t, int threads) {
+// Thread t of `threads` takes items [begin, end) of a loop over pairs or
+// particles: an even split on multiples of four, for the vector loops.
+std::pair<std::size_t, std::size_t> split_range(std::size_t pairs, int t, int threads) {
     auto bound = [&](int k) {
         return k == threads ? pairs
                             : (pairs * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads)) &
@@ -600,7 +600,15 @@ void simulation::gather(std::size_t i, double f[3], double t[3], double& max_nor
         cx += r.cx, cy += r.cy, cz += r.cz;
         fmax = std::max(fmax, r.normal);
     }
-    // Walls: most particles touch none, so test the gap before anything else.
+    add_wall_forces(i, fx, fy, fz, fmax);
+    const double radius = radius_[i];
+    f[0] = fx, f[1] = fy, f[2] = fz;
+    t[0] = radius * cx, t[1] = radius * cy, t[2] = radius * cz;
+    max_normal = fmax;
+}
+
+void simulation::add_wall_forces(std::size_t i, double& fx, double& fy, double& fz, double& fmax) const {
+    // Most particles touch no wall, so test the gap before anything else.
     const double radius = radius_[i];
     const double centre[3] = {x_[i], y_[i], z_[i]};
     double* force[3] = {&fx, &fy, &fz};
@@ -616,9 +624,6 @@ void simulation::gather(std::size_t i, double f[3], double t[3], double& max_nor
             fmax = std::max(fmax, fn);
         }
     }
-    f[0] = fx, f[1] = fy, f[2] = fz;
-    t[0] = radius * cx, t[1] = radius * cy, t[2] = radius * cz;
-    max_normal = fmax;
 }
 
 // The pair loop's inputs and outputs as raw pointers: the compiler cannot
@@ -898,7 +903,9 @@ struct simulation::particle_kernel {
     const double* __restrict z0;
     const double* __restrict inv_mass;
     const double* __restrict inv_inertia;
+    const double* __restrict rad;
     double dt, half, alpha;
+    bool avx2;
 
     // Gathers particle i's forces, damps them and stores its accelerations.
     void accelerate(const simulation& sim, std::size_t i) const {
@@ -931,14 +938,174 @@ struct simulation::particle_kernel {
         const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
         return dx * dx + dy * dy + dz * dz;
     }
+    // The fused loop of run_without_crushing for particle i: forces and the
+    // second half-kick of this step, then (unless `last`) the first half-kick
+    // and drift of the next, raising max_d2 to the squared displacement.
+    // False if a value is not finite (the particle is then left as step()
+    // leaves it, for the diagnosis).
+    [[gnu::always_inline]] bool advance(const simulation& sim, std::size_t i, bool last, double& max_d2) const {
+        accelerate(sim, i);
+        if (!kick(i)) return false;
+        if (last) return true;
+        kick(i);
+        const double d2 = drift(i);
+        if (!(d2 <= max_d2)) max_d2 = d2;  // also catches NaN
+        return std::isfinite(d2);
+    }
+#if CRUSHPROB_DEM_AVX2
+    bool advance_avx2(const simulation& sim, std::size_t begin, std::size_t end, bool last, double& max_d2) const;
+#endif
+    // advance() for particles [begin, end); false if a value is not finite.
+    bool advance(const simulation& sim, std::size_t begin, std::size_t end, bool last, double& max_d2) const {
+#if CRUSHPROB_DEM_AVX2
+        if (avx2) return advance_avx2(sim, begin, end, last, max_d2);
+#endif
+        bool finite = true;
+        for (std::size_t i = begin; i < end; ++i)
+            if (!advance(sim, i, last, max_d2)) finite = false;
+        return finite;
+    }
 };
+
+#if CRUSHPROB_DEM_AVX2
+// advance() four particles at a time, the same operations in the same order
+// lane by lane: each particle's pair slots are summed as two vectors (the
+// slot's first four doubles fx, fy, fz, cx and its last four cy, cz, normal,
+// flag, the normal by max), its wall forces added in scalar code, then four
+// particles are transposed into vectors for the damping, the kicks and the
+// drift.
+__attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(const simulation& sim,
+                                                                                std::size_t begin, std::size_t end,
+                                                                                bool last, double& max_d2) const {
+    const pair_result* __restrict result = sim.result_.data();
+    const std::uint32_t* __restrict first = sim.pair_first_.data();
+    const std::uint32_t* __restrict j_first = sim.j_first_.data();
+    const std::uint32_t* __restrict j_pairs = sim.j_pairs_.data();
+    const __m256d zero = _mm256_setzero_pd(), sign_bit = _mm256_set1_pd(-0.0);
+    const __m256d infinity = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+    // fx, fy, fz are subtracted for the second member, cx is added
+    const __m256d second_sign = _mm256_set_pd(0.0, -0.0, -0.0, -0.0);
+    const __m256d alpha4 = _mm256_set1_pd(alpha), half4 = _mm256_set1_pd(half), dt4 = _mm256_set1_pd(dt);
+    bool finite = true;
+    __m256d max4 = zero;
+    std::size_t i0 = begin;
+    for (; i0 + 4 <= end; i0 += 4) {
+        alignas(32) double sums[4][8];
+        for (std::size_t l = 0; l < 4; ++l) {
+            const std::size_t i = i0 + l;
+            __m256d a = zero, b = zero;
+            for (std::uint32_t p = first[i], stop = first[i + 1]; p < stop; ++p) {
+                const double* r = reinterpret_cast<const double*>(result + p);
+                const __m256d rb = _mm256_loadu_pd(r + 4);
+                a = _mm256_add_pd(a, _mm256_loadu_pd(r));
+                // cy, cz added; normal (and the flag word) by max, as std::max(b, r)
+                b = _mm256_blend_pd(_mm256_add_pd(b, rb), _mm256_max_pd(rb, b), 0xC);
+            }
+            for (std::uint32_t k = j_first[i], stop = j_first[i + 1]; k < stop; ++k) {
+                const double* r = reinterpret_cast<const double*>(result + j_pairs[k]);
+                const __m256d rb = _mm256_loadu_pd(r + 4);
+                a = _mm256_add_pd(a, _mm256_xor_pd(_mm256_loadu_pd(r), second_sign));
+                b = _mm256_blend_pd(_mm256_add_pd(b, rb), _mm256_max_pd(rb, b), 0xC);
+            }
+            _mm256_store_pd(sums[l], a);
+            _mm256_store_pd(sums[l] + 4, b);
+            sim.add_wall_forces(i, sums[l][0], sums[l][1], sums[l][2], sums[l][6]);
+        }
+        __m256d f[4], c[4];
+        transpose4(_mm256_load_pd(sums[0]), _mm256_load_pd(sums[1]), _mm256_load_pd(sums[2]),
+                   _mm256_load_pd(sums[3]), f);
+        transpose4(_mm256_load_pd(sums[0] + 4), _mm256_load_pd(sums[1] + 4), _mm256_load_pd(sums[2] + 4),
+                   _mm256_load_pd(sums[3] + 4), c);
+        // f = fx, fy, fz, cx; c = cy, cz, max normal, flags
+        _mm256_storeu_pd(max_normal + i0, c[2]);
+        const __m256d radius = _mm256_loadu_pd(rad + i0);
+        __m256d force[3] = {f[0], f[1], f[2]};
+        __m256d torque[3] = {_mm256_mul_pd(radius, f[3]), _mm256_mul_pd(radius, c[0]), _mm256_mul_pd(radius, c[1])};
+        double* const v_of[3] = {vx + i0, vy + i0, vz + i0};
+        double* const w_of[3] = {wx + i0, wy + i0, wz + i0};
+        __m256d v[3], w[3];
+        for (int d = 0; d < 3; ++d) v[d] = _mm256_loadu_pd(v_of[d]), w[d] = _mm256_loadu_pd(w_of[d]);
+        if (alpha > 0) {
+            // damping_term(): copysign(alpha |F|, v), 0 where v == 0
+            for (int d = 0; d < 3; ++d) {
+                const __m256d fterm = _mm256_or_pd(
+                    _mm256_andnot_pd(sign_bit, _mm256_mul_pd(alpha4, _mm256_andnot_pd(sign_bit, force[d]))),
+                    _mm256_and_pd(sign_bit, v[d]));
+                force[d] = _mm256_sub_pd(force[d], _mm256_and_pd(_mm256_cmp_pd(v[d], zero, _CMP_NEQ_UQ), fterm));
+                const __m256d tterm = _mm256_or_pd(
+                    _mm256_andnot_pd(sign_bit, _mm256_mul_pd(alpha4, _mm256_andnot_pd(sign_bit, torque[d]))),
+                    _mm256_and_pd(sign_bit, w[d]));
+                torque[d] = _mm256_sub_pd(torque[d], _mm256_and_pd(_mm256_cmp_pd(w[d], zero, _CMP_NEQ_UQ), tterm));
+            }
+        }
+        const __m256d im = _mm256_loadu_pd(inv_mass + i0), ii = _mm256_loadu_pd(inv_inertia + i0);
+        double* const a_of[3] = {ax + i0, ay + i0, az + i0};
+        double* const al_of[3] = {alx + i0, aly + i0, alz + i0};
+        __m256d acc[3], alpha_acc[3];
+        for (int d = 0; d < 3; ++d) {
+            acc[d] = _mm256_mul_pd(force[d], im);
+            alpha_acc[d] = _mm256_mul_pd(torque[d], ii);
+            _mm256_storeu_pd(a_of[d], acc[d]);
+            _mm256_storeu_pd(al_of[d], alpha_acc[d]);
+        }
+        for (int d = 0; d < 3; ++d) {
+            v[d] = _mm256_add_pd(v[d], _mm256_mul_pd(half4, acc[d]));
+            w[d] = _mm256_add_pd(w[d], _mm256_mul_pd(half4, alpha_acc[d]));
+            _mm256_storeu_pd(v_of[d], v[d]);
+            _mm256_storeu_pd(w_of[d], w[d]);
+        }
+        // A finite sum means six finite components; otherwise kick()'s own
+        // test, lane by lane, and the scalar code for the finite lanes.
+        const __m256d sum = _mm256_add_pd(
+            _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_add_pd(v[0], v[1]), v[2]), w[0]), w[1]), w[2]);
+        if (_mm256_movemask_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign_bit, sum), infinity, _CMP_LT_OQ)) != 0xF) {
+            for (std::size_t i = i0; i < i0 + 4; ++i) {
+                if (!(std::isfinite(vx[i]) && std::isfinite(vy[i]) && std::isfinite(vz[i]) && std::isfinite(wx[i]) &&
+                      std::isfinite(wy[i]) && std::isfinite(wz[i]))) {
+                    finite = false;
+                    continue;
+                }
+                if (last) continue;
+                kick(i);
+                const double d2 = drift(i);
+                if (!(d2 <= max_d2)) max_d2 = d2;
+                finite = finite && std::isfinite(d2);
+            }
+            continue;
+        }
+        if (last) continue;
+        double* const x_of[3] = {x + i0, y + i0, z + i0};
+        const double* const x0_of[3] = {x0 + i0, y0 + i0, z0 + i0};
+        __m256d disp[3];
+        for (int d = 0; d < 3; ++d) {
+            v[d] = _mm256_add_pd(v[d], _mm256_mul_pd(half4, acc[d]));
+            w[d] = _mm256_add_pd(w[d], _mm256_mul_pd(half4, alpha_acc[d]));
+            _mm256_storeu_pd(v_of[d], v[d]);
+            _mm256_storeu_pd(w_of[d], w[d]);
+            const __m256d moved = _mm256_add_pd(_mm256_loadu_pd(x_of[d]), _mm256_mul_pd(dt4, v[d]));
+            _mm256_storeu_pd(x_of[d], moved);
+            disp[d] = _mm256_sub_pd(moved, _mm256_loadu_pd(x0_of[d]));
+        }
+        const __m256d d2 = dot4(disp[0], disp[1], disp[2], disp[0], disp[1], disp[2]);
+        if (_mm256_movemask_pd(_mm256_cmp_pd(d2, infinity, _CMP_LT_OQ)) != 0xF) finite = false;
+        max4 = _mm256_blendv_pd(d2, max4, _mm256_cmp_pd(d2, max4, _CMP_LE_OQ));
+    }
+    alignas(32) double lanes[4];
+    _mm256_store_pd(lanes, max4);
+    for (const double m : lanes)
+        if (!(m <= max_d2)) max_d2 = m;
+    for (; i0 < end; ++i0)
+        if (!advance(sim, i0, last, max_d2)) finite = false;
+    return finite;
+}
+#endif
 
 simulation::particle_kernel simulation::particle_kernel_now() {
     return {x_.data(),   y_.data(),   z_.data(),   vx_.data(),  vy_.data(),  vz_.data(),
             wx_.data(),  wy_.data(),  wz_.data(),  ax_.data(),  ay_.data(),  az_.data(),
             alx_.data(), aly_.data(), alz_.data(), max_normal_force_.data(), x0_.data(),
-            y0_.data(),  z0_.data(),  inv_mass_.data(), inv_inertia_.data(), dt_, 0.5 * dt_,
-            law_.damping == damping_mode::local ? law_.local_damping : 0.0};
+            y0_.data(),  z0_.data(),  inv_mass_.data(), inv_inertia_.data(), radius_.data(), dt_, 0.5 * dt_,
+            law_.damping == damping_mode::local ? law_.local_damping : 0.0, avx2_};
 }
 
 simulation::pair_kernel simulation::pair_kernel_now(double shear_dt) {
@@ -957,7 +1124,7 @@ void simulation::compute_forces(double shear_dt) {
     const std::size_t pair_count = pair_j_.size();
 #pragma omp parallel num_threads(settings_.threads) reduction(max : too_deep)
     {
-        const auto range = pair_range(pair_count, thread_number(), team_size());
+        const auto range = split_range(pair_count, thread_number(), team_size());
         if (pairs.pairs(range.first, range.second)) too_deep = 1;
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -1086,7 +1253,8 @@ void simulation::run_without_crushing(std::int64_t steps) {
             double& my_max_d2 = thread_max_d2[stride * static_cast<std::size_t>(thread_number())];
             const particle_kernel particles = particle_kernel_now();
             const pair_kernel pairs = pair_kernel_now(dt_);
-            const auto my_pairs = pair_range(pair_j_.size(), thread_number(), team_size());
+            const auto my_pairs = split_range(pair_j_.size(), thread_number(), team_size());
+            const auto my_particles = split_range(size(), thread_number(), team_size());
             if (!resume_after_rebuild) {
                 double max_d2 = 0;
                 bool finite = true;
@@ -1147,21 +1315,7 @@ void simulation::run_without_crushing(std::int64_t steps) {
                 // steps_ changes only after the next barrier.
                 const bool last = steps_ == end_step;
                 double next_max_d2 = 0;
-                bool finite = true;
-#pragma omp for schedule(static) nowait
-                for (long long ii = 0; ii < count; ++ii) {
-                    const auto i = static_cast<std::size_t>(ii);
-                    particles.accelerate(*this, i);
-                    if (!particles.kick(i)) {
-                        finite = false;
-                        continue;  // left as step() leaves it, for the diagnosis
-                    }
-                    if (last) continue;
-                    particles.kick(i);
-                    const double d2 = particles.drift(i);
-                    if (!(d2 <= next_max_d2)) next_max_d2 = d2;
-                    finite = finite && std::isfinite(d2);
-                }
+                const bool finite = particles.advance(*this, my_particles.first, my_particles.second, last, next_max_d2);
                 my_max_d2 = next_max_d2;
                 if (!finite) {
 #pragma omp atomic write

@@ -236,6 +236,7 @@ private:
     bool needs_rebuild(double max_displacement2) const;
     [[noreturn]] void throw_too_deep() const;
     void gather(std::size_t i, double f[3], double t[3], double& max_normal) const;
+    void add_wall_forces(std::size_t i, double& fx, double& fy, double& fz, double& fmax) const;
     void check_finite_or_throw() const;
     void handle_crushing();
     void remove_particles(const std::vector<std::size_t>& indices);
