@@ -990,6 +990,22 @@ __attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(c
     __m256d max4 = zero;
     std::size_t i0 = begin;
     for (; i0 + 4 <= end; i0 += 4) {
+        // Which of the four touch a wall: add_wall_forces()'s own tests, so
+        // that it is called only where it adds something.
+        const __m256d radius = _mm256_loadu_pd(rad + i0);
+        int touching = 0;
+        {
+            const double* const centre_of[3] = {x + i0, y + i0, z + i0};
+            __m256d any = zero;
+            for (int d = 0; d < 3; ++d) {
+                const __m256d centre = _mm256_loadu_pd(centre_of[d]);
+                const __m256d low = _mm256_sub_pd(centre, _mm256_set1_pd(sim.walls_.position[2 * d]));
+                const __m256d high = _mm256_sub_pd(_mm256_set1_pd(sim.walls_.position[2 * d + 1]), centre);
+                any = _mm256_or_pd(any, _mm256_or_pd(_mm256_cmp_pd(low, radius, _CMP_LT_OQ),
+                                                     _mm256_cmp_pd(high, radius, _CMP_LT_OQ)));
+            }
+            touching = _mm256_movemask_pd(any);
+        }
         alignas(32) double sums[4][8];
         for (std::size_t l = 0; l < 4; ++l) {
             const std::size_t i = i0 + l;
@@ -1009,7 +1025,7 @@ __attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(c
             }
             _mm256_store_pd(sums[l], a);
             _mm256_store_pd(sums[l] + 4, b);
-            sim.add_wall_forces(i, sums[l][0], sums[l][1], sums[l][2], sums[l][6]);
+            if (touching & (1 << l)) sim.add_wall_forces(i, sums[l][0], sums[l][1], sums[l][2], sums[l][6]);
         }
         __m256d f[4], c[4];
         transpose4(_mm256_load_pd(sums[0]), _mm256_load_pd(sums[1]), _mm256_load_pd(sums[2]),
@@ -1018,7 +1034,6 @@ __attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(c
                    _mm256_load_pd(sums[3] + 4), c);
         // f = fx, fy, fz, cx; c = cy, cz, max normal, flags
         _mm256_storeu_pd(max_normal + i0, c[2]);
-        const __m256d radius = _mm256_loadu_pd(rad + i0);
         __m256d force[3] = {f[0], f[1], f[2]};
         __m256d torque[3] = {_mm256_mul_pd(radius, f[3]), _mm256_mul_pd(radius, c[0]), _mm256_mul_pd(radius, c[1])};
         double* const v_of[3] = {vx + i0, vy + i0, vz + i0};
