@@ -729,6 +729,10 @@ CRUSHPROB_DEM_AVX2_FN __m256d gather4(const double* base, __m128i index) {
     const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
     return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, index, all, 8);
 }
+// base[index[0..3]]
+CRUSHPROB_DEM_AVX2_FN __m256d load4(const double* base, const std::uint32_t* index) {
+    return _mm256_set_pd(base[index[3]], base[index[2]], base[index[1]], base[index[0]]);
+}
 // mask ? a : b
 CRUSHPROB_DEM_AVX2_FN __m256d select4(__m256d mask, __m256d a, __m256d b) { return _mm256_blendv_pd(b, a, mask); }
 CRUSHPROB_DEM_AVX2_FN __m256d dot4(__m256d ax, __m256d ay, __m256d az, __m256d bx, __m256d by, __m256d bz) {
@@ -750,6 +754,26 @@ __attribute__((target("avx2"))) bool simulation::pair_kernel::pairs_avx2(std::si
                                                                           std::size_t end) const {
     static_assert(sizeof(pair_result) == 8 * sizeof(double) && offsetof(pair_result, in_contact) == 7 * sizeof(double),
                   "pair_result is written as two rows of four doubles");
+    // The members as local restrict pointers: the stores below could
+    // otherwise alias *this, and every pointer would be reloaded.
+    const double* __restrict x = this->x;
+    const double* __restrict y = this->y;
+    const double* __restrict z = this->z;
+    const double* __restrict vx = this->vx;
+    const double* __restrict vy = this->vy;
+    const double* __restrict vz = this->vz;
+    const double* __restrict wx = this->wx;
+    const double* __restrict wy = this->wy;
+    const double* __restrict wz = this->wz;
+    const double* __restrict rad = this->rad;
+    const double* __restrict mass = this->mass;
+    const std::uint32_t* __restrict is = this->is;
+    const std::uint32_t* __restrict js = this->js;
+    double* __restrict hx = this->hx;
+    double* __restrict hy = this->hy;
+    double* __restrict hz = this->hz;
+    pair_result* __restrict result = this->result;
+    const bool viscous = this->viscous;
     const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
     const __m256d sign_bit = _mm256_set1_pd(-0.0);
     // in_contact = 1 and zero padding, as the bits of the record's last double
@@ -762,12 +786,10 @@ __attribute__((target("avx2"))) bool simulation::pair_kernel::pairs_avx2(std::si
     __m256d deep = zero;
     std::size_t p = begin;
     for (; p + 4 <= end; p += 4) {
-        const __m128i vi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(is + p));
-        const __m128i vj = _mm_loadu_si128(reinterpret_cast<const __m128i*>(js + p));
-        const __m256d ri = gather4(rad, vi), rj = gather4(rad, vj);
-        const __m256d dx = _mm256_sub_pd(gather4(x, vj), gather4(x, vi));
-        const __m256d dy = _mm256_sub_pd(gather4(y, vj), gather4(y, vi));
-        const __m256d dz = _mm256_sub_pd(gather4(z, vj), gather4(z, vi));
+        const __m256d ri = load4(rad, is + p), rj = load4(rad, js + p);
+        const __m256d dx = _mm256_sub_pd(load4(x, js + p), load4(x, is + p));
+        const __m256d dy = _mm256_sub_pd(load4(y, js + p), load4(y, is + p));
+        const __m256d dz = _mm256_sub_pd(load4(z, js + p), load4(z, is + p));
         const __m256d rsum = _mm256_add_pd(ri, rj);
         const __m256d d2 = dot4(dx, dy, dz, dx, dy, dz);
         // !(d2 >= rsum^2), as the scalar test (a NaN counts as a contact)
@@ -788,18 +810,18 @@ __attribute__((target("avx2"))) bool simulation::pair_kernel::pairs_avx2(std::si
         deep = _mm256_or_pd(
             deep, _mm256_and_pd(contact, _mm256_cmp_pd(overlap, _mm256_mul_pd(ratio, _mm256_min_pd(rj, ri)),
                                                        _CMP_GT_OQ)));
-        const __m256d sx = _mm256_add_pd(_mm256_mul_pd(ri, gather4(wx, vi)), _mm256_mul_pd(rj, gather4(wx, vj)));
-        const __m256d sy = _mm256_add_pd(_mm256_mul_pd(ri, gather4(wy, vi)), _mm256_mul_pd(rj, gather4(wy, vj)));
-        const __m256d sz = _mm256_add_pd(_mm256_mul_pd(ri, gather4(wz, vi)), _mm256_mul_pd(rj, gather4(wz, vj)));
-        const __m256d cvx = _mm256_sub_pd(_mm256_sub_pd(gather4(vx, vj), gather4(vx, vi)),
+        const __m256d sx = _mm256_add_pd(_mm256_mul_pd(ri, load4(wx, is + p)), _mm256_mul_pd(rj, load4(wx, js + p)));
+        const __m256d sy = _mm256_add_pd(_mm256_mul_pd(ri, load4(wy, is + p)), _mm256_mul_pd(rj, load4(wy, js + p)));
+        const __m256d sz = _mm256_add_pd(_mm256_mul_pd(ri, load4(wz, is + p)), _mm256_mul_pd(rj, load4(wz, js + p)));
+        const __m256d cvx = _mm256_sub_pd(_mm256_sub_pd(load4(vx, js + p), load4(vx, is + p)),
                                           _mm256_sub_pd(_mm256_mul_pd(sy, nz), _mm256_mul_pd(sz, ny)));
-        const __m256d cvy = _mm256_sub_pd(_mm256_sub_pd(gather4(vy, vj), gather4(vy, vi)),
+        const __m256d cvy = _mm256_sub_pd(_mm256_sub_pd(load4(vy, js + p), load4(vy, is + p)),
                                           _mm256_sub_pd(_mm256_mul_pd(sz, nx), _mm256_mul_pd(sx, nz)));
-        const __m256d cvz = _mm256_sub_pd(_mm256_sub_pd(gather4(vz, vj), gather4(vz, vi)),
+        const __m256d cvz = _mm256_sub_pd(_mm256_sub_pd(load4(vz, js + p), load4(vz, is + p)),
                                           _mm256_sub_pd(_mm256_mul_pd(sx, ny), _mm256_mul_pd(sy, nx)));
         __m256d reduced_mass = zero;
         if (viscous) {
-            const __m256d mi = gather4(mass, vi), mj = gather4(mass, vj);
+            const __m256d mi = load4(mass, is + p), mj = load4(mass, js + p);
             reduced_mass = _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj));
         }
         // ball_contact()
