@@ -1003,6 +1003,36 @@ __attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(c
     const std::uint32_t* __restrict first = sim.pair_first_.data();
     const std::uint32_t* __restrict j_first = sim.j_first_.data();
     const std::uint32_t* __restrict j_pairs = sim.j_pairs_.data();
+    const double* __restrict mass = sim.mass_.data();
+    // The members as local restrict pointers: the stores below could
+    // otherwise alias *this, and every pointer would be reloaded.
+    double* __restrict x = this->x;
+    double* __restrict y = this->y;
+    double* __restrict z = this->z;
+    double* __restrict vx = this->vx;
+    double* __restrict vy = this->vy;
+    double* __restrict vz = this->vz;
+    double* __restrict wx = this->wx;
+    double* __restrict wy = this->wy;
+    double* __restrict wz = this->wz;
+    double* __restrict ax = this->ax;
+    double* __restrict ay = this->ay;
+    double* __restrict az = this->az;
+    double* __restrict alx = this->alx;
+    double* __restrict aly = this->aly;
+    double* __restrict alz = this->alz;
+    double* __restrict max_normal = this->max_normal;
+    const double* __restrict x0 = this->x0;
+    const double* __restrict y0 = this->y0;
+    const double* __restrict z0 = this->z0;
+    const double* __restrict inv_mass = this->inv_mass;
+    const double* __restrict inv_inertia = this->inv_inertia;
+    const double* __restrict rad = this->rad;
+    const double alpha = this->alpha;
+    const bool viscous_walls = sim.k_.viscous_normal_rate != 0;
+    const __m256d wall_k = _mm256_set1_pd(sim.k_.wall_normal), wall_rate = _mm256_set1_pd(sim.k_.viscous_normal_rate);
+    double wall_position[6], wall_velocity[6];
+    for (int w = 0; w < 6; ++w) wall_position[w] = sim.walls_.position[w], wall_velocity[w] = sim.walls_.velocity[w];
     const __m256d zero = _mm256_setzero_pd(), sign_bit = _mm256_set1_pd(-0.0);
     const __m256d infinity = _mm256_set1_pd(std::numeric_limits<double>::infinity());
     // fx, fy, fz are subtracted for the second member, cx is added
@@ -1012,22 +1042,7 @@ __attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(c
     __m256d max4 = zero;
     std::size_t i0 = begin;
     for (; i0 + 4 <= end; i0 += 4) {
-        // Which of the four touch a wall: add_wall_forces()'s own tests, so
-        // that it is called only where it adds something.
         const __m256d radius = _mm256_loadu_pd(rad + i0);
-        int touching = 0;
-        {
-            const double* const centre_of[3] = {x + i0, y + i0, z + i0};
-            __m256d any = zero;
-            for (int d = 0; d < 3; ++d) {
-                const __m256d centre = _mm256_loadu_pd(centre_of[d]);
-                const __m256d low = _mm256_sub_pd(centre, _mm256_set1_pd(sim.walls_.position[2 * d]));
-                const __m256d high = _mm256_sub_pd(_mm256_set1_pd(sim.walls_.position[2 * d + 1]), centre);
-                any = _mm256_or_pd(any, _mm256_or_pd(_mm256_cmp_pd(low, radius, _CMP_LT_OQ),
-                                                     _mm256_cmp_pd(high, radius, _CMP_LT_OQ)));
-            }
-            touching = _mm256_movemask_pd(any);
-        }
         alignas(32) double sums[4][8];
         for (std::size_t l = 0; l < 4; ++l) {
             const std::size_t i = i0 + l;
@@ -1047,7 +1062,6 @@ __attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(c
             }
             _mm256_store_pd(sums[l], a);
             _mm256_store_pd(sums[l] + 4, b);
-            if (touching & (1 << l)) sim.add_wall_forces(i, sums[l][0], sums[l][1], sums[l][2], sums[l][6]);
         }
         __m256d f[4], c[4];
         transpose4(_mm256_load_pd(sums[0]), _mm256_load_pd(sums[1]), _mm256_load_pd(sums[2]),
@@ -1055,13 +1069,41 @@ __attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(c
         transpose4(_mm256_load_pd(sums[0] + 4), _mm256_load_pd(sums[1] + 4), _mm256_load_pd(sums[2] + 4),
                    _mm256_load_pd(sums[3] + 4), c);
         // f = fx, fy, fz, cx; c = cy, cz, max normal, flags
-        _mm256_storeu_pd(max_normal + i0, c[2]);
         __m256d force[3] = {f[0], f[1], f[2]};
+        __m256d fmax = c[2];
         __m256d torque[3] = {_mm256_mul_pd(radius, f[3]), _mm256_mul_pd(radius, c[0]), _mm256_mul_pd(radius, c[1])};
         double* const v_of[3] = {vx + i0, vy + i0, vz + i0};
         double* const w_of[3] = {wx + i0, wy + i0, wz + i0};
         __m256d v[3], w[3];
         for (int d = 0; d < 3; ++d) v[d] = _mm256_loadu_pd(v_of[d]), w[d] = _mm256_loadu_pd(w_of[d]);
+        // add_wall_forces() and wall_normal_force(), wall by wall in the same
+        // order, each where the lane's sphere reaches the wall
+        {
+            const double* const centre_of[3] = {x + i0, y + i0, z + i0};
+            const __m256d damper = viscous_walls ? _mm256_mul_pd(_mm256_loadu_pd(mass + i0), wall_rate) : zero;
+            for (int d = 0; d < 3; ++d) {
+                const __m256d centre = _mm256_loadu_pd(centre_of[d]);
+                const __m256d low_gap = _mm256_sub_pd(centre, _mm256_set1_pd(wall_position[2 * d]));
+                const __m256d low = _mm256_cmp_pd(low_gap, radius, _CMP_LT_OQ);
+                if (_mm256_movemask_pd(low) != 0) {
+                    const __m256d approach = _mm256_sub_pd(_mm256_set1_pd(wall_velocity[2 * d]), v[d]);
+                    const __m256d fn = _mm256_add_pd(_mm256_mul_pd(wall_k, _mm256_sub_pd(radius, low_gap)),
+                                                     _mm256_mul_pd(damper, approach));
+                    force[d] = select4(low, _mm256_add_pd(force[d], fn), force[d]);
+                    fmax = select4(low, _mm256_max_pd(fn, fmax), fmax);
+                }
+                const __m256d high_gap = _mm256_sub_pd(_mm256_set1_pd(wall_position[2 * d + 1]), centre);
+                const __m256d high = _mm256_cmp_pd(high_gap, radius, _CMP_LT_OQ);
+                if (_mm256_movemask_pd(high) != 0) {
+                    const __m256d approach = _mm256_sub_pd(v[d], _mm256_set1_pd(wall_velocity[2 * d + 1]));
+                    const __m256d fn = _mm256_add_pd(_mm256_mul_pd(wall_k, _mm256_sub_pd(radius, high_gap)),
+                                                     _mm256_mul_pd(damper, approach));
+                    force[d] = select4(high, _mm256_sub_pd(force[d], fn), force[d]);
+                    fmax = select4(high, _mm256_max_pd(fn, fmax), fmax);
+                }
+            }
+        }
+        _mm256_storeu_pd(max_normal + i0, fmax);
         if (alpha > 0) {
             // damping_term(): copysign(alpha |F|, v), 0 where v == 0
             for (int d = 0; d < 3; ++d) {
