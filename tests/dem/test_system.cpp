@@ -123,19 +123,20 @@ bool same_checkpoint(const dem::simulation::checkpoint& a, const dem::simulation
 }
 }  // namespace
 
-// The AVX2 pair loop (chosen at run time) and the portable one give the same
-// bits, on 1 and 2 threads, in both damping modes. Random shear springs,
-// neither tangent to the contact nor small, put lanes into every branch of
-// the contact law in the first steps: the exact rescale of a spring whose
-// contact turned by more than 1e-2 rad, sliding, and open pairs whose spring
-// must be forgotten.
-TEST(System, VectorPairLoopGivesTheSameBitsAsThePortableOne) {
+// The vector loops (chosen at run time: AVX2, and the same code for
+// AVX-512VL) and the portable ones give the same bits, on 1 and 2 threads, in
+// both damping modes. Random shear springs, neither tangent to the contact
+// nor small, put lanes into every branch of the contact law in the first
+// steps: the exact rescale of a spring whose contact turned by more than
+// 1e-2 rad, sliding, and open pairs whose spring must be forgotten.
+TEST(System, VectorLoopsGiveTheSameBitsAsThePortableOnes) {
     auto sample = dem_test::small_jammed_sample(400, 0.02, 5, 1);
     dem::simulation::checkpoint state = sample->save_checkpoint();
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> unit(-1, 1);
     for (auto& h : state.history)
         for (double& s : h.s) s = 2e-5 * unit(rng);
+    int vector_runs = 0;
     for (const dem::damping_mode mode : {dem::damping_mode::local, dem::damping_mode::viscous}) {
         dem::contact_law law = sample->law();
         law.damping = mode;
@@ -143,23 +144,29 @@ TEST(System, VectorPairLoopGivesTheSameBitsAsThePortableOne) {
         law.viscous_tangential_rate = 1e5;
         dem::run_settings portable;
         portable.timestep = sample->timestep();
-        portable.allow_avx2 = false;
-        dem::run_settings vector = portable;
-        vector.allow_avx2 = true;
-        dem::run_settings vector_two = vector;
-        vector_two.threads = 2;
-        dem::simulation a(state, law, portable), b(state, law, vector), c(state, law, vector_two);
-        ASSERT_FALSE(a.uses_avx2());
-        if (!b.uses_avx2()) GTEST_SKIP() << "this CPU has no AVX2: only the portable pair loop runs here";
-        for (auto* sim : {&a, &b, &c}) {
-            sim->set_wall_velocity(dem::z_min, 0.2);
-            sim->set_wall_velocity(dem::z_max, -0.2);
-            sim->run(30);
-        }
-        ASSERT_GT(a.coordination(), 3.0);
-        EXPECT_TRUE(same_checkpoint(a.save_checkpoint(), b.save_checkpoint())) << "damping mode " << int(mode);
-        EXPECT_TRUE(same_checkpoint(a.save_checkpoint(), c.save_checkpoint())) << "damping mode " << int(mode);
+        portable.vector_loops = dem::vector_isa::portable;
+        dem::simulation reference(state, law, portable);
+        ASSERT_EQ(reference.vector_loops(), dem::vector_isa::portable);
+        reference.set_wall_velocity(dem::z_min, 0.2);
+        reference.set_wall_velocity(dem::z_max, -0.2);
+        reference.run(30);
+        ASSERT_GT(reference.coordination(), 3.0);
+        for (const dem::vector_isa isa : {dem::vector_isa::avx2, dem::vector_isa::avx512})
+            for (const int threads : {1, 2}) {
+                dem::run_settings vector = portable;
+                vector.vector_loops = isa;
+                vector.threads = threads;
+                dem::simulation sim(state, law, vector);
+                if (sim.vector_loops() != isa) continue;  // the CPU has not got it
+                ++vector_runs;
+                sim.set_wall_velocity(dem::z_min, 0.2);
+                sim.set_wall_velocity(dem::z_max, -0.2);
+                sim.run(30);
+                EXPECT_TRUE(same_checkpoint(reference.save_checkpoint(), sim.save_checkpoint()))
+                    << "damping mode " << int(mode) << ", vector loops " << int(isa) << ", threads " << threads;
+            }
     }
+    if (vector_runs == 0) GTEST_SKIP() << "this CPU has no AVX2: only the portable loops run here";
 }
 
 // run(N) fuses one step's gather and half-kick with the next step's drift inside

@@ -12,12 +12,17 @@
 #include <omp.h>
 #endif
 
-// The AVX2 pair loop is compiled for x86-64 with GCC or Clang through a
-// function target attribute and chosen at run time (docs/dem.md), so the
-// default build stays portable.
+// The vector loops (pairs and particles, four at a time) are compiled for
+// x86-64 with GCC or Clang through function target attributes and chosen at
+// run time (docs/dem.md), so the default build stays portable. The same
+// 256-bit code is compiled twice: for AVX2, and for AVX-512VL, where the
+// compiler has 32 vector registers instead of 16 and spills less.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define CRUSHPROB_DEM_AVX2 1
 #include <immintrin.h>
+#define CRUSHPROB_DEM_TARGET_AVX2 __attribute__((target("avx2")))
+#define CRUSHPROB_DEM_TARGET_AVX512 __attribute__((target("avx2,avx512f,avx512vl")))
+#define CRUSHPROB_DEM_VECTOR_BODY __attribute__((target("avx2"), always_inline)) inline
 #else
 #define CRUSHPROB_DEM_AVX2 0
 #endif
@@ -82,17 +87,6 @@ void validate_law(const contact_law& law) {
     require_non_negative("viscous_tangential_rate", law.viscous_tangential_rate);
 }
 
-std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
-    const auto lo = static_cast<std::uint64_t>(std::min(a, b));
-    const auto hi = static_cast<std::uint64_t>(std::max(a, b));
-    return (lo << 32) | hi;
-}
-
-struct keyed_shear {
-    std::uint64_t key;
-    double s[3];  // displacement of the higher id relative to the lower id
-};
-
 // An empty array (the accelerations before the first force evaluation, the
 // build positions before the first build) stays empty.
 template <class T>
@@ -132,12 +126,16 @@ int team_size() {
 #endif
 }
 
-bool cpu_has_avx2() {
+// The widest of the vector loops that the settings allow and the CPU has.
+vector_isa choose_isa(vector_isa allowed) {
 #if CRUSHPROB_DEM_AVX2
-    return __builtin_cpu_supports("avx2");
+    if (allowed >= vector_isa::avx512 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"))
+        return vector_isa::avx512;
+    if (allowed >= vector_isa::avx2 && __builtin_cpu_supports("avx2")) return vector_isa::avx2;
 #else
-    return false;
+    (void)allowed;
 #endif
+    return vector_isa::portable;
 }
 
 // Thread t of `threads` takes items [begin, end) of a loop over pairs or
@@ -263,7 +261,7 @@ simulation::checkpoint simulation::save_checkpoint() const {
 simulation::simulation(const std::vector<particle_spec>& particles, const box_walls& walls,
                        const contact_law& law, const run_settings& settings, unstarted)
     : law_(law), k_(law), settings_(settings), dt_(settings.timestep), walls_(walls),
-      avx2_(settings.allow_avx2 && cpu_has_avx2()) {
+      isa_(choose_isa(settings.vector_loops)) {
     validate_law(law_);
     for (int w = 0; w < 6; ++w) {
         require_finite("wall position[" + std::to_string(w) + "]", walls_.position[w]);
@@ -410,29 +408,10 @@ bool simulation::in_crush_zone(std::size_t i) const {
 // ---------------------------------------------------------------------------
 // neighbour list
 
-namespace {
-std::vector<keyed_shear> collect_history(const std::vector<std::uint32_t>& first,
-                                         const std::vector<std::uint32_t>& js,
-                                         const std::vector<std::int64_t>& ids, const std::vector<double>& sx,
-                                         const std::vector<double>& sy, const std::vector<double>& sz) {
-    std::vector<keyed_shear> out;
-    const std::size_t n = first.empty() ? 0 : first.size() - 1;
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
-            const double s[3] = {sx[p], sy[p], sz[p]};
-            if (s[0] == 0 && s[1] == 0 && s[2] == 0) continue;
-            const std::uint32_t j = js[p];
-            const double orient = ids[i] < ids[j] ? 1.0 : -1.0;
-            out.push_back({pair_key(ids[i], ids[j]), {orient * s[0], orient * s[1], orient * s[2]}});
-        }
-    std::sort(out.begin(), out.end(),
-              [](const keyed_shear& a, const keyed_shear& b) { return a.key < b.key; });
-    return out;
-}
-}  // namespace
-
 void simulation::build_neighbour_list() {
-    const std::vector<keyed_shear> saved = collect_history(pair_first_, pair_j_, id_, shear_x_, shear_y_, shear_z_);
+    // The old list and its springs, in the indices before the re-sort below.
+    const std::vector<std::uint32_t> old_first = std::move(pair_first_), old_j = std::move(pair_j_);
+    const std::vector<double> old_x = std::move(shear_x_), old_y = std::move(shear_y_), old_z = std::move(shear_z_);
 
     const std::size_t n = size();
     const double r_max = *std::max_element(radius_.begin(), radius_.end());
@@ -505,8 +484,11 @@ void simulation::build_neighbour_list() {
                         const int xc = cx + dx;
                         if (xc < 0 || xc >= cells[0]) continue;
                         const std::size_t c = (static_cast<std::size_t>(zc) * cells[1] + yc) * cells[0] + xc;
-                        for (std::uint32_t j = cell_start[c]; j < cell_start[c + 1]; ++j) {
-                            if (j <= i) continue;
+                        // Particles are sorted by cell: every j > i is in a
+                        // cell at or after i's.
+                        if (c < cell_index[i]) continue;
+                        for (std::uint32_t j = std::max<std::uint32_t>(cell_start[c], static_cast<std::uint32_t>(i) + 1);
+                             j < cell_start[c + 1]; ++j) {
                             const double ddx = x_[j] - x_[i], ddy = y_[j] - y_[i], ddz = z_[j] - z_[i];
                             const double reach = radius_[i] + radius_[j] + skin;
                             if (ddx * ddx + ddy * ddy + ddz * ddz < reach * reach) mine.push_back(j);
@@ -530,19 +512,25 @@ void simulation::build_neighbour_list() {
     index_second_members();
     shear_x_.assign(pairs, 0.0), shear_y_.assign(pairs, 0.0), shear_z_.assign(pairs, 0.0);
     result_.assign(pairs, pair_result{});
-    if (!saved.empty())
+    // Shear springs carried over: new pair (i, j) was (order[i], order[j])
+    // before the sort; its spring is looked up in the old row of the smaller
+    // of the two (rows are short) and turned round if the members swapped.
+    // Springs that are exactly zero stay +0.
+    if (!old_j.empty())
 #pragma omp parallel for num_threads(threads) schedule(static)
         for (long long ii = 0; ii < count; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
+            const std::uint32_t oi = order[i];
             for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) {
-                const std::uint32_t j = pair_j_[p];
-                const std::uint64_t key = pair_key(id_[i], id_[j]);
-                const auto it = std::lower_bound(
-                    saved.begin(), saved.end(), key,
-                    [](const keyed_shear& a, std::uint64_t k) { return a.key < k; });
-                if (it == saved.end() || it->key != key) continue;
-                const double orient = id_[i] < id_[j] ? 1.0 : -1.0;
-                shear_x_[p] = orient * it->s[0], shear_y_[p] = orient * it->s[1], shear_z_[p] = orient * it->s[2];
+                const std::uint32_t oj = order[pair_j_[p]];
+                const std::uint32_t a = std::min(oi, oj), b = std::max(oi, oj);
+                for (std::uint32_t q = old_first[a]; q < old_first[a + 1]; ++q) {
+                    if (old_j[q] != b) continue;
+                    if (old_x[q] == 0 && old_y[q] == 0 && old_z[q] == 0) break;
+                    const double orient = oi < oj ? 1.0 : -1.0;
+                    shear_x_[p] = orient * old_x[q], shear_y_[p] = orient * old_y[q], shear_z_[p] = orient * old_z[q];
+                    break;
+                }
             }
         }
 
@@ -653,7 +641,7 @@ struct simulation::pair_kernel {
     pair_result* __restrict result;
     effective_contact k;
     bool viscous;
-    bool avx2;
+    vector_isa isa;
     double shear_dt;
 
     // Pair p's force into its slot; true if the overlap is too deep for the
@@ -699,13 +687,16 @@ struct simulation::pair_kernel {
     }
 
 #if CRUSHPROB_DEM_AVX2
-    bool pairs_avx2(std::size_t begin, std::size_t end) const;
+    CRUSHPROB_DEM_VECTOR_BODY bool pairs_vector(std::size_t begin, std::size_t end) const;
+    CRUSHPROB_DEM_TARGET_AVX2 bool pairs_avx2(std::size_t begin, std::size_t end) const;
+    CRUSHPROB_DEM_TARGET_AVX512 bool pairs_avx512(std::size_t begin, std::size_t end) const;
 #endif
 
     // Pairs [begin, end); true if an overlap is too deep.
     [[gnu::always_inline]] bool pairs(std::size_t begin, std::size_t end) const {
 #if CRUSHPROB_DEM_AVX2
-        if (avx2) return pairs_avx2(begin, end);
+        if (isa == vector_isa::avx512) return pairs_avx512(begin, end);
+        if (isa == vector_isa::avx2) return pairs_avx2(begin, end);
 #endif
         bool too_deep = false;
         for (std::size_t p = begin; p < end; ++p)
@@ -750,8 +741,7 @@ CRUSHPROB_DEM_AVX2_FN void transpose4(__m256d a, __m256d b, __m256d c, __m256d d
 #undef CRUSHPROB_DEM_AVX2_FN
 }  // namespace
 
-__attribute__((target("avx2"))) bool simulation::pair_kernel::pairs_avx2(std::size_t begin,
-                                                                          std::size_t end) const {
+CRUSHPROB_DEM_VECTOR_BODY bool simulation::pair_kernel::pairs_vector(std::size_t begin, std::size_t end) const {
     static_assert(sizeof(pair_result) == 8 * sizeof(double) && offsetof(pair_result, in_contact) == 7 * sizeof(double),
                   "pair_result is written as two rows of four doubles");
     // The members as local restrict pointers: the stores below could
@@ -899,6 +889,13 @@ __attribute__((target("avx2"))) bool simulation::pair_kernel::pairs_avx2(std::si
         if (pair(p)) too_deep = true;
     return too_deep;
 }
+
+CRUSHPROB_DEM_TARGET_AVX2 bool simulation::pair_kernel::pairs_avx2(std::size_t begin, std::size_t end) const {
+    return pairs_vector(begin, end);
+}
+CRUSHPROB_DEM_TARGET_AVX512 bool simulation::pair_kernel::pairs_avx512(std::size_t begin, std::size_t end) const {
+    return pairs_vector(begin, end);
+}
 #endif
 
 // The per-particle arrays of a step as raw pointers (see pair_kernel).
@@ -927,7 +924,7 @@ struct simulation::particle_kernel {
     const double* __restrict inv_inertia;
     const double* __restrict rad;
     double dt, half, alpha;
-    bool avx2;
+    vector_isa isa;
 
     // Gathers particle i's forces, damps them and stores its accelerations.
     void accelerate(const simulation& sim, std::size_t i) const {
@@ -975,12 +972,18 @@ struct simulation::particle_kernel {
         return std::isfinite(d2);
     }
 #if CRUSHPROB_DEM_AVX2
-    bool advance_avx2(const simulation& sim, std::size_t begin, std::size_t end, bool last, double& max_d2) const;
+    CRUSHPROB_DEM_VECTOR_BODY bool advance_vector(const simulation& sim, std::size_t begin, std::size_t end,
+                                                  bool last, double& max_d2) const;
+    CRUSHPROB_DEM_TARGET_AVX2 bool advance_avx2(const simulation& sim, std::size_t begin, std::size_t end, bool last,
+                                                double& max_d2) const;
+    CRUSHPROB_DEM_TARGET_AVX512 bool advance_avx512(const simulation& sim, std::size_t begin, std::size_t end,
+                                                    bool last, double& max_d2) const;
 #endif
     // advance() for particles [begin, end); false if a value is not finite.
     bool advance(const simulation& sim, std::size_t begin, std::size_t end, bool last, double& max_d2) const {
 #if CRUSHPROB_DEM_AVX2
-        if (avx2) return advance_avx2(sim, begin, end, last, max_d2);
+        if (isa == vector_isa::avx512) return advance_avx512(sim, begin, end, last, max_d2);
+        if (isa == vector_isa::avx2) return advance_avx2(sim, begin, end, last, max_d2);
 #endif
         bool finite = true;
         for (std::size_t i = begin; i < end; ++i)
@@ -996,9 +999,9 @@ struct simulation::particle_kernel {
 // flag, the normal by max), its wall forces added in scalar code, then four
 // particles are transposed into vectors for the damping, the kicks and the
 // drift.
-__attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(const simulation& sim,
-                                                                                std::size_t begin, std::size_t end,
-                                                                                bool last, double& max_d2) const {
+CRUSHPROB_DEM_VECTOR_BODY bool simulation::particle_kernel::advance_vector(const simulation& sim, std::size_t begin,
+                                                                           std::size_t end, bool last,
+                                                                           double& max_d2) const {
     const pair_result* __restrict result = sim.result_.data();
     const std::uint32_t* __restrict first = sim.pair_first_.data();
     const std::uint32_t* __restrict j_first = sim.j_first_.data();
@@ -1177,6 +1180,17 @@ __attribute__((target("avx2"))) bool simulation::particle_kernel::advance_avx2(c
         if (!advance(sim, i0, last, max_d2)) finite = false;
     return finite;
 }
+
+CRUSHPROB_DEM_TARGET_AVX2 bool simulation::particle_kernel::advance_avx2(const simulation& sim, std::size_t begin,
+                                                                         std::size_t end, bool last,
+                                                                         double& max_d2) const {
+    return advance_vector(sim, begin, end, last, max_d2);
+}
+CRUSHPROB_DEM_TARGET_AVX512 bool simulation::particle_kernel::advance_avx512(const simulation& sim,
+                                                                             std::size_t begin, std::size_t end,
+                                                                             bool last, double& max_d2) const {
+    return advance_vector(sim, begin, end, last, max_d2);
+}
 #endif
 
 simulation::particle_kernel simulation::particle_kernel_now() {
@@ -1184,7 +1198,7 @@ simulation::particle_kernel simulation::particle_kernel_now() {
             wx_.data(),  wy_.data(),  wz_.data(),  ax_.data(),  ay_.data(),  az_.data(),
             alx_.data(), aly_.data(), alz_.data(), max_normal_force_.data(), x0_.data(),
             y0_.data(),  z0_.data(),  inv_mass_.data(), inv_inertia_.data(), radius_.data(), dt_, 0.5 * dt_,
-            law_.damping == damping_mode::local ? law_.local_damping : 0.0, avx2_};
+            law_.damping == damping_mode::local ? law_.local_damping : 0.0, isa_};
 }
 
 simulation::pair_kernel simulation::pair_kernel_now(double shear_dt) {
@@ -1192,7 +1206,7 @@ simulation::pair_kernel simulation::pair_kernel_now(double shear_dt) {
             vz_.data(),       wx_.data(),       wy_.data(),       wz_.data(),     radius_.data(),
             mass_.data(),     pair_i_.data(),   pair_j_.data(),   shear_x_.data(), shear_y_.data(),
             shear_z_.data(),  result_.data(),   k_,               law_.damping == damping_mode::viscous,
-            avx2_,            shear_dt};
+            isa_,             shear_dt};
 }
 
 void simulation::compute_forces(double shear_dt) {

@@ -53,6 +53,14 @@ struct box_walls {
 
 enum wall_index : int { x_min = 0, x_max, y_min, y_max, z_min, z_max };
 
+/// Instruction sets of the kernel's vector loops (docs/dem.md, "How it is
+/// made fast"), in increasing order.
+enum class vector_isa : int {
+    portable = 0,  ///< plain C++ loops, any CPU
+    avx2 = 1,      ///< x86-64 with AVX2: four pairs or particles at a time
+    avx512 = 2,    ///< the same code with AVX-512VL's 32 vector registers
+};
+
 struct run_settings {
     double timestep = 0;  ///< s; see simulation::timestep_limit()
     double skin = 1e-4;   ///< m, Verlet skin of the neighbour list
@@ -60,9 +68,10 @@ struct run_settings {
     /// Only for tests of the divergence diagnosis: accept a timestep above
     /// the stability limit.
     bool allow_unstable_timestep = false;
-    /// Use the AVX2 pair loop when the CPU has it (chosen at run time; the
-    /// same bits as the portable loop, tested). False forces the portable one.
-    bool allow_avx2 = true;
+    /// The widest vector loops the kernel may use; it takes the widest of
+    /// them that the CPU has, at run time. Every choice gives the same bits
+    /// (tested); `portable` forces the plain C++ loops.
+    vector_isa vector_loops = vector_isa::avx512;
 };
 
 /// The reference timestep factor of the issue: dt = 0.12 sqrt(m_min / k_n)
@@ -183,9 +192,8 @@ public:
     /// run() takes its one-region path.
     bool crushing_enabled() const { return crushing_enabled_; }
     std::size_t neighbour_pairs() const { return pair_j_.size(); }
-    /// True when the pair loop runs the AVX2 code (run_settings::allow_avx2
-    /// and a CPU that has it).
-    bool uses_avx2() const { return avx2_; }
+    /// The vector loops in use (run_settings::vector_loops and the CPU).
+    vector_isa vector_loops() const { return isa_; }
 
     /// Mean of the two z-wall normal forces over the x–y cross-section [Pa],
     /// compression positive.
@@ -269,7 +277,7 @@ private:
     std::vector<pair_result> result_;
 
     std::int64_t steps_ = 0, builds_ = 0, crushed_total_ = 0;
-    bool avx2_ = false;  ///< the AVX2 pair loop: allowed by the settings and the CPU has it
+    vector_isa isa_ = vector_isa::portable;  ///< allowed by the settings and the CPU has it
     double crush_margin_ = 0;
     bool crushing_enabled_ = false;
     std::vector<crush_event> pending_events_;
