@@ -714,12 +714,6 @@ namespace {
 // whose normal turned by more than 1e-2 rad, and sliding) are computed only
 // when a lane in contact needs them.
 #define CRUSHPROB_DEM_AVX2_FN __attribute__((target("avx2"), always_inline)) inline
-// The masked form with every lane on: the same instruction, but GCC 12
-// flags the unmasked intrinsic's undefined source as maybe-uninitialized.
-CRUSHPROB_DEM_AVX2_FN __m256d gather4(const double* base, __m128i index) {
-    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-    return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, index, all, 8);
-}
 // base[index[0..3]]
 CRUSHPROB_DEM_AVX2_FN __m256d load4(const double* base, const std::uint32_t* index) {
     return _mm256_set_pd(base[index[3]], base[index[2]], base[index[1]], base[index[0]]);
