@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -139,12 +140,12 @@ vector_isa choose_isa(vector_isa allowed) {
 }
 
 // Thread t of `threads` takes items [begin, end) of a loop over pairs or
-// particles: an even split on multiples of four, for the vector loops.
+// particles: an even split on multiples of eight, for the vector loops.
 std::pair<std::size_t, std::size_t> split_range(std::size_t pairs, int t, int threads) {
     auto bound = [&](int k) {
         return k == threads ? pairs
                             : (pairs * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads)) &
-                                  ~std::size_t{3};
+                                  ~std::size_t{7};
     };
     return {bound(t), bound(t + 1)};
 }
@@ -887,9 +888,189 @@ CRUSHPROB_DEM_VECTOR_BODY bool simulation::pair_kernel::pairs_vector(std::size_t
 CRUSHPROB_DEM_TARGET_AVX2 bool simulation::pair_kernel::pairs_avx2(std::size_t begin, std::size_t end) const {
     return pairs_vector(begin, end);
 }
-CRUSHPROB_DEM_TARGET_AVX512 bool simulation::pair_kernel::pairs_avx512(std::size_t begin, std::size_t end) const {
-    return pairs_vector(begin, end);
+// The pair loop eight pairs at a time in 512-bit registers: the same
+// operations in the same order as pair() lane by lane (so the same bits);
+// masks live in mask registers. Results are written through the 256-bit
+// transpose, four pairs at a time.
+#define CRUSHPROB_DEM_AVX512_FN __attribute__((target("avx2,avx512f,avx512vl"), always_inline)) inline
+namespace {
+CRUSHPROB_DEM_AVX512_FN __m512d load8(const double* base, const std::uint32_t* index) {
+    return _mm512_set_pd(base[index[7]], base[index[6]], base[index[5]], base[index[4]], base[index[3]],
+                         base[index[2]], base[index[1]], base[index[0]]);
 }
+CRUSHPROB_DEM_AVX512_FN __m512d dot8(__m512d ax, __m512d ay, __m512d az, __m512d bx, __m512d by, __m512d bz) {
+    return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ax, bx), _mm512_mul_pd(ay, by)), _mm512_mul_pd(az, bz));
+}
+// sqrt, min and the two halves in their zero-masked forms with every lane
+// on: the same instructions, but GCC 12 flags the plain intrinsics'
+// undefined pass-through operand as maybe-uninitialized.
+CRUSHPROB_DEM_AVX512_FN __m512d sqrt8(__m512d a) { return _mm512_maskz_sqrt_pd(0xFF, a); }
+CRUSHPROB_DEM_AVX512_FN __m512d min8(__m512d a, __m512d b) { return _mm512_maskz_min_pd(0xFF, a, b); }
+CRUSHPROB_DEM_AVX512_FN __m256d lower4(__m512d a) { return _mm512_maskz_extractf64x4_pd(0xF, a, 0); }
+CRUSHPROB_DEM_AVX512_FN __m256d upper4(__m512d a) { return _mm512_maskz_extractf64x4_pd(0xF, a, 1); }
+// -a, exactly (the sign bit flipped; _mm512_xor_pd would need AVX-512DQ)
+CRUSHPROB_DEM_AVX512_FN __m512d negate8(__m512d a) {
+    return _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(a), _mm512_set1_epi64(INT64_MIN)));
+}
+}  // namespace
+
+CRUSHPROB_DEM_TARGET_AVX512 bool simulation::pair_kernel::pairs_avx512(std::size_t begin, std::size_t end) const {
+    const double* __restrict x = this->x;
+    const double* __restrict y = this->y;
+    const double* __restrict z = this->z;
+    const double* __restrict vx = this->vx;
+    const double* __restrict vy = this->vy;
+    const double* __restrict vz = this->vz;
+    const double* __restrict wx = this->wx;
+    const double* __restrict wy = this->wy;
+    const double* __restrict wz = this->wz;
+    const double* __restrict rad = this->rad;
+    const double* __restrict mass = this->mass;
+    const std::uint32_t* __restrict is = this->is;
+    const std::uint32_t* __restrict js = this->js;
+    double* __restrict hx = this->hx;
+    double* __restrict hy = this->hy;
+    double* __restrict hz = this->hz;
+    pair_result* __restrict result = this->result;
+    const bool viscous = this->viscous;
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
+    const __m256d flag_bits = _mm256_castsi256_pd(_mm256_set1_epi64x(1));
+    const __m512d ratio = _mm512_set1_pd(diverged_overlap_ratio), small_turn = _mm512_set1_pd(1e-4);
+    const __m512d kn = _mm512_set1_pd(k.ball_normal), ks = _mm512_set1_pd(k.ball_shear);
+    const __m512d mu = _mm512_set1_pd(k.ball_friction);
+    const __m512d gn = _mm512_set1_pd(k.viscous_normal_rate), gt = _mm512_set1_pd(k.viscous_tangential_rate);
+    const __m512d dt = _mm512_set1_pd(shear_dt);
+    __mmask8 deep = 0;
+    std::size_t p = begin;
+    for (; p + 8 <= end; p += 8) {
+        const __m512d ri = load8(rad, is + p), rj = load8(rad, js + p);
+        const __m512d dx = _mm512_sub_pd(load8(x, js + p), load8(x, is + p));
+        const __m512d dy = _mm512_sub_pd(load8(y, js + p), load8(y, is + p));
+        const __m512d dz = _mm512_sub_pd(load8(z, js + p), load8(z, is + p));
+        const __m512d rsum = _mm512_add_pd(ri, rj);
+        const __m512d d2 = dot8(dx, dy, dz, dx, dy, dz);
+        const __mmask8 contact = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ);
+        pair_result* out = result + p;
+        if (contact == 0) {
+            _mm512_storeu_pd(hx + p, zero), _mm512_storeu_pd(hy + p, zero), _mm512_storeu_pd(hz + p, zero);
+            for (int l = 0; l < 8; ++l) {
+                _mm256_storeu_pd(reinterpret_cast<double*>(out + l), _mm256_setzero_pd());
+                _mm256_storeu_pd(reinterpret_cast<double*>(out + l) + 4, _mm256_setzero_pd());
+            }
+            continue;
+        }
+        const __m512d dist = sqrt8(d2);
+        const __m512d inv = _mm512_div_pd(one, dist);
+        const __m512d nx = _mm512_mul_pd(dx, inv), ny = _mm512_mul_pd(dy, inv), nz = _mm512_mul_pd(dz, inv);
+        const __m512d overlap = _mm512_sub_pd(rsum, dist);
+        deep |= _mm512_mask_cmp_pd_mask(contact, overlap, _mm512_mul_pd(ratio, min8(rj, ri)), _CMP_GT_OQ);
+        const __m512d sx = _mm512_add_pd(_mm512_mul_pd(ri, load8(wx, is + p)), _mm512_mul_pd(rj, load8(wx, js + p)));
+        const __m512d sy = _mm512_add_pd(_mm512_mul_pd(ri, load8(wy, is + p)), _mm512_mul_pd(rj, load8(wy, js + p)));
+        const __m512d sz = _mm512_add_pd(_mm512_mul_pd(ri, load8(wz, is + p)), _mm512_mul_pd(rj, load8(wz, js + p)));
+        const __m512d cvx = _mm512_sub_pd(_mm512_sub_pd(load8(vx, js + p), load8(vx, is + p)),
+                                          _mm512_sub_pd(_mm512_mul_pd(sy, nz), _mm512_mul_pd(sz, ny)));
+        const __m512d cvy = _mm512_sub_pd(_mm512_sub_pd(load8(vy, js + p), load8(vy, is + p)),
+                                          _mm512_sub_pd(_mm512_mul_pd(sz, nx), _mm512_mul_pd(sx, nz)));
+        const __m512d cvz = _mm512_sub_pd(_mm512_sub_pd(load8(vz, js + p), load8(vz, is + p)),
+                                          _mm512_sub_pd(_mm512_mul_pd(sx, ny), _mm512_mul_pd(sy, nx)));
+        __m512d reduced_mass = zero;
+        if (viscous) {
+            const __m512d mi = load8(mass, is + p), mj = load8(mass, js + p);
+            reduced_mass = _mm512_div_pd(_mm512_mul_pd(mi, mj), _mm512_add_pd(mi, mj));
+        }
+        const __m512d vn = dot8(cvx, cvy, cvz, nx, ny, nz);
+        const __m512d vtx = _mm512_sub_pd(cvx, _mm512_mul_pd(vn, nx));
+        const __m512d vty = _mm512_sub_pd(cvy, _mm512_mul_pd(vn, ny));
+        const __m512d vtz = _mm512_sub_pd(cvz, _mm512_mul_pd(vn, nz));
+        const __m512d normal =
+            _mm512_sub_pd(_mm512_mul_pd(kn, overlap), _mm512_mul_pd(_mm512_mul_pd(reduced_mass, gn), vn));
+        __m512d hsx = _mm512_loadu_pd(hx + p), hsy = _mm512_loadu_pd(hy + p), hsz = _mm512_loadu_pd(hz + p);
+        {
+            const __m512d sn = dot8(hsx, hsy, hsz, nx, ny, nz);
+            const __mmask8 turned = _mm512_cmp_pd_mask(sn, zero, _CMP_NEQ_UQ);
+            const __m512d before = dot8(hsx, hsy, hsz, hsx, hsy, hsz);
+            const __m512d px = _mm512_sub_pd(hsx, _mm512_mul_pd(sn, nx));
+            const __m512d py = _mm512_sub_pd(hsy, _mm512_mul_pd(sn, ny));
+            const __m512d pz = _mm512_sub_pd(hsz, _mm512_mul_pd(sn, nz));
+            const __m512d lost = _mm512_mul_pd(sn, sn);
+            const __mmask8 slight = _mm512_cmp_pd_mask(lost, _mm512_mul_pd(small_turn, before), _CMP_LT_OQ);
+            const __m512d keep = _mm512_add_pd(one, _mm512_div_pd(_mm512_mul_pd(half, lost), before));
+            __m512d qx = _mm512_mul_pd(px, keep), qy = _mm512_mul_pd(py, keep), qz = _mm512_mul_pd(pz, keep);
+            const __mmask8 exact = static_cast<__mmask8>(turned & contact & ~slight);
+            if (exact != 0) {
+                const __m512d after = dot8(px, py, pz, px, py, pz);
+                const __m512d keep_exact = sqrt8(_mm512_div_pd(before, after));
+                const __mmask8 positive = _mm512_cmp_pd_mask(after, zero, _CMP_GT_OQ);
+                // slight ? q : (positive ? p * keep_exact : p)
+                qx = _mm512_mask_blend_pd(slight, _mm512_mask_blend_pd(positive, px, _mm512_mul_pd(px, keep_exact)), qx);
+                qy = _mm512_mask_blend_pd(slight, _mm512_mask_blend_pd(positive, py, _mm512_mul_pd(py, keep_exact)), qy);
+                qz = _mm512_mask_blend_pd(slight, _mm512_mask_blend_pd(positive, pz, _mm512_mul_pd(pz, keep_exact)), qz);
+            }
+            hsx = _mm512_mask_blend_pd(turned, hsx, qx);
+            hsy = _mm512_mask_blend_pd(turned, hsy, qy);
+            hsz = _mm512_mask_blend_pd(turned, hsz, qz);
+        }
+        hsx = _mm512_add_pd(hsx, _mm512_mul_pd(vtx, dt));
+        hsy = _mm512_add_pd(hsy, _mm512_mul_pd(vty, dt));
+        hsz = _mm512_add_pd(hsz, _mm512_mul_pd(vtz, dt));
+        const __m512d dashpot = _mm512_mul_pd(reduced_mass, gt);
+        __m512d ftx = _mm512_add_pd(_mm512_mul_pd(ks, hsx), _mm512_mul_pd(dashpot, vtx));
+        __m512d fty = _mm512_add_pd(_mm512_mul_pd(ks, hsy), _mm512_mul_pd(dashpot, vty));
+        __m512d ftz = _mm512_add_pd(_mm512_mul_pd(ks, hsz), _mm512_mul_pd(dashpot, vtz));
+        const __m512d limit = _mm512_mul_pd(mu, _mm512_abs_pd(normal));
+        const __m512d ft2 = dot8(ftx, fty, ftz, ftx, fty, ftz);
+        const __mmask8 sliding = _mm512_cmp_pd_mask(ft2, _mm512_mul_pd(limit, limit), _CMP_GT_OQ);
+        if ((sliding & contact) != 0) {
+            const __m512d scale = _mm512_div_pd(limit, sqrt8(ft2));
+            const __m512d cx = _mm512_mul_pd(ftx, scale), cy = _mm512_mul_pd(fty, scale),
+                          cz = _mm512_mul_pd(ftz, scale);
+            hsx = _mm512_mask_blend_pd(sliding, hsx, _mm512_div_pd(_mm512_sub_pd(cx, _mm512_mul_pd(dashpot, vtx)), ks));
+            hsy = _mm512_mask_blend_pd(sliding, hsy, _mm512_div_pd(_mm512_sub_pd(cy, _mm512_mul_pd(dashpot, vty)), ks));
+            hsz = _mm512_mask_blend_pd(sliding, hsz, _mm512_div_pd(_mm512_sub_pd(cz, _mm512_mul_pd(dashpot, vtz)), ks));
+            ftx = _mm512_mask_blend_pd(sliding, ftx, cx);
+            fty = _mm512_mask_blend_pd(sliding, fty, cy);
+            ftz = _mm512_mask_blend_pd(sliding, ftz, cz);
+        }
+        _mm512_storeu_pd(hx + p, _mm512_maskz_mov_pd(contact, hsx));
+        _mm512_storeu_pd(hy + p, _mm512_maskz_mov_pd(contact, hsy));
+        _mm512_storeu_pd(hz + p, _mm512_maskz_mov_pd(contact, hsz));
+        const __m512d minus_normal = negate8(normal);
+        const __m512d row[8] = {
+            _mm512_maskz_mov_pd(contact, _mm512_add_pd(_mm512_mul_pd(minus_normal, nx), ftx)),
+            _mm512_maskz_mov_pd(contact, _mm512_add_pd(_mm512_mul_pd(minus_normal, ny), fty)),
+            _mm512_maskz_mov_pd(contact, _mm512_add_pd(_mm512_mul_pd(minus_normal, nz), ftz)),
+            _mm512_maskz_mov_pd(contact, _mm512_sub_pd(_mm512_mul_pd(ny, ftz), _mm512_mul_pd(nz, fty))),
+            _mm512_maskz_mov_pd(contact, _mm512_sub_pd(_mm512_mul_pd(nz, ftx), _mm512_mul_pd(nx, ftz))),
+            _mm512_maskz_mov_pd(contact, _mm512_sub_pd(_mm512_mul_pd(nx, fty), _mm512_mul_pd(ny, ftx))),
+            _mm512_maskz_mov_pd(contact, normal),
+            zero};
+                // the flag word: 1 where in contact
+        const __m256d flags_low = _mm256_maskz_mov_pd(static_cast<__mmask8>(contact & 0xF), flag_bits);
+        const __m256d flags_high = _mm256_maskz_mov_pd(static_cast<__mmask8>(contact >> 4), flag_bits);
+        __m256d first[4], second[4];
+        transpose4(lower4(row[0]), lower4(row[1]), lower4(row[2]),
+                   lower4(row[3]), first);
+        transpose4(lower4(row[4]), lower4(row[5]), lower4(row[6]),
+                   flags_low, second);
+        for (int l = 0; l < 4; ++l) {
+            _mm256_storeu_pd(reinterpret_cast<double*>(out + l), first[l]);
+            _mm256_storeu_pd(reinterpret_cast<double*>(out + l) + 4, second[l]);
+        }
+        transpose4(upper4(row[0]), upper4(row[1]),
+                   upper4(row[2]), upper4(row[3]), first);
+        transpose4(upper4(row[4]), upper4(row[5]),
+                   upper4(row[6]), flags_high, second);
+        for (int l = 0; l < 4; ++l) {
+            _mm256_storeu_pd(reinterpret_cast<double*>(out + 4 + l), first[l]);
+            _mm256_storeu_pd(reinterpret_cast<double*>(out + 4 + l) + 4, second[l]);
+        }
+    }
+    bool too_deep = deep != 0;
+    for (; p < end; ++p)
+        if (pair(p)) too_deep = true;
+    return too_deep;
+}
+#undef CRUSHPROB_DEM_AVX512_FN
 #endif
 
 // The per-particle arrays of a step as raw pointers (see pair_kernel).
