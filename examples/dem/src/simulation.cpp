@@ -39,6 +39,9 @@ constexpr double diverged_overlap_ratio = 0.5;
 // A sphere may start pressed into a wall (a prepared, loaded state), but an
 // overlap the divergence check would flag is a configuration error.
 constexpr double max_initial_wall_overlap_ratio = diverged_overlap_ratio;
+// Marks a slot of the vector gather's list where the particle is the pair's
+// second member.
+constexpr std::uint32_t second_member_bit = std::uint32_t{1} << 31;
 
 // The shortest decimal that reads back as the same double, so messages show
 // 0.3 rather than 0.29999999999999999.
@@ -553,6 +556,19 @@ void simulation::index_second_members() {
             j_pairs_[fill[pair_j_[p]]++] = p;
             pair_i_[p] = static_cast<std::uint32_t>(i);
         }
+    // One list per particle for the vector gather: its row's slots, then
+    // (high bit set) the slots where it is the second member, in the order
+    // gather() sums them; one short loop per particle instead of two.
+    if (pairs >= (std::size_t{1} << 31))
+        reject("neighbour pairs", "must be fewer than 2^31", std::to_string(pairs));
+    gather_first_.resize(n + 1);
+    gather_slots_.resize(2 * pairs);
+    for (std::size_t i = 0; i <= n; ++i) gather_first_[i] = pair_first_[i] + j_first_[i];
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t e = gather_first_[i];
+        for (std::uint32_t p = pair_first_[i]; p < pair_first_[i + 1]; ++p) gather_slots_[e++] = p;
+        for (std::uint32_t k = j_first_[i]; k < j_first_[i + 1]; ++k) gather_slots_[e++] = j_pairs_[k] | second_member_bit;
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -1178,9 +1194,8 @@ CRUSHPROB_DEM_VECTOR_BODY bool simulation::particle_kernel::advance_vector(const
                                                                            std::size_t end, bool last,
                                                                            double& max_d2) const {
     const pair_result* __restrict result = sim.result_.data();
-    const std::uint32_t* __restrict first = sim.pair_first_.data();
-    const std::uint32_t* __restrict j_first = sim.j_first_.data();
-    const std::uint32_t* __restrict j_pairs = sim.j_pairs_.data();
+    const std::uint32_t* __restrict gather_first = sim.gather_first_.data();
+    const std::uint32_t* __restrict gather_slots = sim.gather_slots_.data();
     const double* __restrict mass = sim.mass_.data();
     // The members as local restrict pointers: the stores below could
     // otherwise alias *this, and every pointer would be reloaded.
@@ -1225,17 +1240,15 @@ CRUSHPROB_DEM_VECTOR_BODY bool simulation::particle_kernel::advance_vector(const
         for (std::size_t l = 0; l < 4; ++l) {
             const std::size_t i = i0 + l;
             __m256d a = zero, b = zero;
-            for (std::uint32_t p = first[i], stop = first[i + 1]; p < stop; ++p) {
-                const double* r = reinterpret_cast<const double*>(result + p);
+            for (std::uint32_t e = gather_first[i], stop = gather_first[i + 1]; e < stop; ++e) {
+                const std::uint32_t slot = gather_slots[e];
+                const double* r = reinterpret_cast<const double*>(result + (slot & ~second_member_bit));
+                // a + r as the first member, a + (-r) (= a - r) for fx, fy, fz as the second
+                const __m256d flip = _mm256_and_pd(
+                    second_sign, _mm256_castsi256_pd(_mm256_set1_epi64x(-static_cast<long long>(slot >> 31))));
                 const __m256d rb = _mm256_loadu_pd(r + 4);
-                a = _mm256_add_pd(a, _mm256_loadu_pd(r));
+                a = _mm256_add_pd(a, _mm256_xor_pd(_mm256_loadu_pd(r), flip));
                 // cy, cz added; normal (and the flag word) by max, as std::max(b, r)
-                b = _mm256_blend_pd(_mm256_add_pd(b, rb), _mm256_max_pd(rb, b), 0xC);
-            }
-            for (std::uint32_t k = j_first[i], stop = j_first[i + 1]; k < stop; ++k) {
-                const double* r = reinterpret_cast<const double*>(result + j_pairs[k]);
-                const __m256d rb = _mm256_loadu_pd(r + 4);
-                a = _mm256_add_pd(a, _mm256_xor_pd(_mm256_loadu_pd(r), second_sign));
                 b = _mm256_blend_pd(_mm256_add_pd(b, rb), _mm256_max_pd(rb, b), 0xC);
             }
             _mm256_store_pd(sums[l], a);

@@ -271,6 +271,8 @@ private:
     // pairs in which a particle is the second member; pair_i_ is every
     // pair's first member (the pair loop runs over pairs, not rows).
     std::vector<std::uint32_t> pair_first_, pair_j_, pair_i_, j_first_, j_pairs_;
+    // both lists of a particle in one, for the vector gather (index_second_members)
+    std::vector<std::uint32_t> gather_first_, gather_slots_;
     // shear springs, one array per component (the vector pair loop loads
     // four pairs' x components at once)
     std::vector<double> shear_x_, shear_y_, shear_z_;
