@@ -515,7 +515,9 @@ void simulation::build_neighbour_list() {
     const std::size_t pairs = pair_j_.size();
     index_second_members();
     shear_x_.assign(pairs, 0.0), shear_y_.assign(pairs, 0.0), shear_z_.assign(pairs, 0.0);
-    result_.assign(pairs, pair_result{});
+    // Every slot is written by the pair loop that follows every build
+    // (run, step, compute_forces) before anything reads it: no serial fill.
+    result_.resize(pairs);
     // Shear springs carried over: new pair (i, j) was (order[i], order[j])
     // before the sort; its spring is looked up in the old row of the smaller
     // of the two (rows are short) and turned round if the members swapped.
