@@ -1232,6 +1232,7 @@ CRUSHPROB_DEM_VECTOR_BODY bool simulation::particle_kernel::advance_vector(const
     const __m256d infinity = _mm256_set1_pd(std::numeric_limits<double>::infinity());
     // fx, fy, fz are subtracted for the second member, cx is added
     const __m256d second_sign = _mm256_set_pd(0.0, -0.0, -0.0, -0.0);
+    const __m256d flips[2] = {zero, second_sign};  // by the slot's second-member bit
     const __m256d alpha4 = _mm256_set1_pd(alpha), half4 = _mm256_set1_pd(half), dt4 = _mm256_set1_pd(dt);
     bool finite = true;
     __m256d max4 = zero;
@@ -1246,8 +1247,7 @@ CRUSHPROB_DEM_VECTOR_BODY bool simulation::particle_kernel::advance_vector(const
                 const std::uint32_t slot = gather_slots[e];
                 const double* r = reinterpret_cast<const double*>(result + (slot & ~second_member_bit));
                 // a + r as the first member, a + (-r) (= a - r) for fx, fy, fz as the second
-                const __m256d flip = _mm256_and_pd(
-                    second_sign, _mm256_castsi256_pd(_mm256_set1_epi64x(-static_cast<long long>(slot >> 31))));
+                const __m256d flip = flips[slot >> 31];
                 const __m256d rb = _mm256_loadu_pd(r + 4);
                 a = _mm256_add_pd(a, _mm256_xor_pd(_mm256_loadu_pd(r), flip));
                 // cy, cz added; normal (and the flag word) by max, as std::max(b, r)
