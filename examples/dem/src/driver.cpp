@@ -184,7 +184,11 @@ int run(const options& o) {
         const double atom_steps = static_cast<double>(sim.size()) * static_cast<double>(o.bench_steps);
         const double rate = atom_steps / seconds;
         std::cout << "crushprob-dem bench: " << sim.size() << " atoms, " << o.bench_steps << " steps, " << o.threads
-                  << " thread(s), dt " << sim.timestep() << " s, coordination " << coordination_before << " -> "
+                  << " thread(s), vector loops "
+                  << (sim.vector_loops() == dem::vector_isa::avx512 ? "avx512"
+                      : sim.vector_loops() == dem::vector_isa::avx2 ? "avx2"
+                                                                    : "portable")
+                  << ", dt " << sim.timestep() << " s, coordination " << coordination_before << " -> "
                   << sim.coordination() << ", neighbour pairs " << sim.neighbour_pairs() << ", neighbour-list builds "
                   << sim.neighbour_list_builds() - builds_before << ", " << seconds
                   << " s wall, " << cpu_seconds << " s cpu, atom-steps/s " << rate << " (per cpu-second "
