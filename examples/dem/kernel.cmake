@@ -24,8 +24,9 @@ if(NOT TARGET crushprob_dem_kernel)
   # wherever FMA is available, e.g. with CRUSHPROB_DEM_NATIVE): the portable,
   # AVX2 and AVX-512 loops must give the same bits (docs/dem.md).
   target_compile_options(crushprob_dem_kernel PRIVATE -ffp-contract=off)
-  # The force loop is the hot path: use the host's vector units only when
-  # asked, so binaries stay portable by default.
+  # The hot loops pick AVX2 or AVX-512 at run time (simulation.cpp) without
+  # this; the option only lets the compiler tune the rest of the kernel for
+  # the host. Off by default, so binaries stay portable.
   option(CRUSHPROB_DEM_NATIVE "Compile the DEM kernel with -march=native" OFF)
   if(CRUSHPROB_DEM_NATIVE)
     target_compile_options(crushprob_dem_kernel PRIVATE -march=native)

@@ -637,8 +637,8 @@ void simulation::add_wall_forces(std::size_t i, double& fx, double& fy, double& 
 // prove that the vectors' buffers do not alias each other and would
 // otherwise reload them every iteration. Valid until the next rebuild.
 //
-// The loop runs over pairs (not rows), so that four consecutive pairs can be
-// computed at once by the AVX2 loop; every pair writes only its own slots,
+// The loop runs over pairs (not rows), so that four or eight consecutive pairs can be
+// computed at once by the vector loops; every pair writes only its own slots,
 // so any split of the pairs between threads gives the same bits.
 struct simulation::pair_kernel {
     const double* __restrict x;

@@ -10,7 +10,9 @@
 /// near in memory. A step computes every pair's force into a per-pair slot and
 /// then gathers per particle: no two threads write the same memory, and the
 /// summation order does not depend on the number of threads, so a run gives
-/// bit-identical results on 1 or 2 threads.
+/// bit-identical results on 1 or 2 threads. The pair and particle loops also
+/// exist as AVX2 / AVX-512 code chosen at run time, with the same bits
+/// (run_settings::vector_loops, docs/dem.md).
 
 #include "dem/contact_law.hpp"
 
