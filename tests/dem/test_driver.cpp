@@ -80,12 +80,16 @@ TEST(Driver, BadOptionsFailBeforeAnyStepNamingTheParameter) {
     EXPECT_NE(read_lines(err).at(0).find("'explode'"), std::string::npos);
     EXPECT_NE(run("--particles 300 --width 0.018 --timestep-factor 0.5 --out " + ::testing::TempDir()), 0);
     EXPECT_NE(read_lines(err).at(0).find("timestep"), std::string::npos);
+    EXPECT_NE(run("--particles 300 --width 0.018 --vector-loops sse --out " + ::testing::TempDir()), 0);
+    EXPECT_NE(read_lines(err).at(0).find("'--vector-loops'"), std::string::npos);
+    EXPECT_NE(read_lines(err).at(0).find("'sse'"), std::string::npos);
 }
 
 TEST(Driver, RunFromAStateFileEqualsTheRunThatWroteIt) {
     // The first run prepares the sample and writes it (--prepared), then
     // compresses; the second loads the file and compresses: the same series,
-    // crushes and final state to the bit.
+    // crushes and final state to the bit, although the second runs the
+    // portable loops and the first the widest vector loops the CPU has.
     const std::string dir = ::testing::TempDir() + "/dem_driver_state";
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
@@ -93,7 +97,7 @@ TEST(Driver, RunFromAStateFileEqualsTheRunThatWroteIt) {
                                "--strain-max 0.004 --rate 0.5 --series-every 100 --crush stress:8e6 "
                                "--crush-margin-diameters 1 --prep-max-stress inf --prepared " + dir + "/sample.state";
     ASSERT_EQ(run(common + " --out " + dir + "/a --save-final " + dir + "/a.state"), 0);
-    ASSERT_EQ(run(common + " --out " + dir + "/b --save-final " + dir + "/b.state"), 0);
+    ASSERT_EQ(run(common + " --vector-loops portable --out " + dir + "/b --save-final " + dir + "/b.state"), 0);
     const auto series = read_lines(dir + "/a/series.csv");
     ASSERT_GT(series.size(), 10u);
     EXPECT_EQ(series, read_lines(dir + "/b/series.csv"));

@@ -33,6 +33,7 @@ struct options {
     std::string out_dir = "dem-out";
     std::int64_t bench_steps = 0;
     int threads = 1;
+    std::string vector_loops = "avx512";
     std::string prepared_file;
     std::string lammps_data;
     std::string save_final;
@@ -49,12 +50,25 @@ struct options {
     double width = 0.06;
 };
 
+dem::vector_isa vector_loops_of(const std::string& name) {
+    if (name == "portable") return dem::vector_isa::portable;
+    if (name == "avx2") return dem::vector_isa::avx2;
+    if (name == "avx512") return dem::vector_isa::avx512;
+    throw dem::invalid_configuration("crushprob-dem: parameter '--vector-loops' must be portable, avx2 or avx512, got '" +
+                                     name + "'");
+}
+
+const char* name_of(dem::vector_isa isa) {
+    return isa == dem::vector_isa::avx512 ? "avx512" : isa == dem::vector_isa::avx2 ? "avx2" : "portable";
+}
+
 std::unique_ptr<dem::simulation> make_sample(const options& o, const dem::contact_law& law) {
     dem::preparation_settings prep;
     prep.particles = o.particles;
     prep.seed = o.seed;
     prep.law = law;
     prep.threads = o.threads;
+    prep.vector_loops = vector_loops_of(o.vector_loops);
     prep.timestep_factor = o.timestep_factor;
     prep.friction_during_growth = o.prep_friction;
     prep.max_prepared_stress = o.prep_max_stress;
@@ -66,6 +80,7 @@ std::unique_ptr<dem::simulation> make_sample(const options& o, const dem::contac
         dem::run_settings run;
         run.timestep = dem::reference_timestep(prep.radius_min, law, o.timestep_factor);
         run.threads = o.threads;
+        run.vector_loops = prep.vector_loops;
         run.skin = prep.skin;
         auto sim = dem::load_state(o.prepared_file, law, run, &std::cerr);
         if (sim->size() != o.particles)
@@ -184,11 +199,7 @@ int run(const options& o) {
         const double atom_steps = static_cast<double>(sim.size()) * static_cast<double>(o.bench_steps);
         const double rate = atom_steps / seconds;
         std::cout << "crushprob-dem bench: " << sim.size() << " atoms, " << o.bench_steps << " steps, " << o.threads
-                  << " thread(s), vector loops "
-                  << (sim.vector_loops() == dem::vector_isa::avx512 ? "avx512"
-                      : sim.vector_loops() == dem::vector_isa::avx2 ? "avx2"
-                                                                    : "portable")
-                  << ", dt " << sim.timestep() << " s, coordination " << coordination_before << " -> "
+                  << " thread(s), vector loops " << name_of(sim.vector_loops()) << ", dt " << sim.timestep() << " s, coordination " << coordination_before << " -> "
                   << sim.coordination() << ", neighbour pairs " << sim.neighbour_pairs() << ", neighbour-list builds "
                   << sim.neighbour_list_builds() - builds_before << ", " << seconds
                   << " s wall, " << cpu_seconds << " s cpu, atom-steps/s " << rate << " (per cpu-second "
@@ -304,6 +315,8 @@ int main(int argc, char** argv) {
     app.add_option("--out", o.out_dir, "output directory");
     app.add_option("--bench-steps", o.bench_steps, "run this many steps from the prepared state, print atom-steps/s");
     app.add_option("--threads", o.threads, "OpenMP threads");
+    app.add_option("--vector-loops", o.vector_loops,
+                   "widest vector loops to use if the CPU has them: avx512 | avx2 | portable (same results)");
     app.add_option("--prepared", o.prepared_file, "state file: loaded if it exists, else written after preparation");
     app.add_option("--save-final", o.save_final, "write the state reached at --strain-max (e.g. for --bench-steps)");
     app.add_option("--lammps-data", o.lammps_data, "write the prepared sample as a LAMMPS data file");

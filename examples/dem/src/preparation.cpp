@@ -130,6 +130,7 @@ std::unique_ptr<simulation> grow_and_settle(const preparation_settings& s, doubl
     run.timestep = reference_timestep(s.radius_min, s.law, s.timestep_factor);
     run.skin = s.skin;
     run.threads = s.threads;
+    run.vector_loops = s.vector_loops;
     contact_law growth_law = s.law;
     growth_law.ball_friction = friction;
     growth_law.wall_friction = 0.0;

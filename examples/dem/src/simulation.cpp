@@ -13,11 +13,12 @@
 #include <omp.h>
 #endif
 
-// The vector loops (pairs and particles, four at a time) are compiled for
-// x86-64 with GCC or Clang through function target attributes and chosen at
-// run time (docs/dem.md), so the default build stays portable. The same
-// 256-bit code is compiled twice: for AVX2, and for AVX-512VL, where the
-// compiler has 32 vector registers instead of 16 and spills less.
+// The vector loops over pairs and particles are compiled for x86-64 with GCC
+// or Clang through function target attributes and chosen at run time
+// (docs/dem.md), so the default build stays portable. The pair loop has a
+// 256-bit (AVX2, four pairs) and a 512-bit (AVX-512, eight pairs) version;
+// the particle loop's 256-bit code is compiled twice, for AVX2 and for
+// AVX-512VL, where the compiler has 32 vector registers instead of 16.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define CRUSHPROB_DEM_AVX2 1
 #include <immintrin.h>
@@ -144,10 +145,10 @@ vector_isa choose_isa(vector_isa allowed) {
 
 // Thread t of `threads` takes items [begin, end) of a loop over pairs or
 // particles: an even split on multiples of eight, for the vector loops.
-std::pair<std::size_t, std::size_t> split_range(std::size_t pairs, int t, int threads) {
+std::pair<std::size_t, std::size_t> split_range(std::size_t count, int t, int threads) {
     auto bound = [&](int k) {
-        return k == threads ? pairs
-                            : (pairs * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads)) &
+        return k == threads ? count
+                            : (count * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads)) &
                                   ~std::size_t{7};
     };
     return {bound(t), bound(t + 1)};

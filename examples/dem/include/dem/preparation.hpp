@@ -43,6 +43,7 @@ struct preparation_settings {
     double timestep_factor = reference_timestep_factor;  ///< dt = factor sqrt(m_min / k_n)
     double skin = 1e-4;
     int threads = 1;
+    vector_isa vector_loops = vector_isa::avx512;  ///< run_settings::vector_loops
     contact_law law;  ///< the law of the simulation once prepared
 };
 
