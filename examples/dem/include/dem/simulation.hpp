@@ -10,7 +10,9 @@
 /// near in memory. A step computes every pair's force into a per-pair slot and
 /// then gathers per particle: no two threads write the same memory, and the
 /// summation order does not depend on the number of threads, so a run gives
-/// bit-identical results on 1 or 2 threads.
+/// bit-identical results on 1 or 2 threads. The pair and particle loops also
+/// exist as AVX2 / AVX-512 code chosen at run time, with the same bits
+/// (run_settings::vector_loops, docs/dem.md).
 
 #include "dem/contact_law.hpp"
 
@@ -53,6 +55,14 @@ struct box_walls {
 
 enum wall_index : int { x_min = 0, x_max, y_min, y_max, z_min, z_max };
 
+/// Instruction sets of the kernel's vector loops (docs/dem.md, "How it is
+/// made fast"), in increasing order.
+enum class vector_isa : int {
+    portable = 0,  ///< plain C++ loops, any CPU
+    avx2 = 1,      ///< x86-64 with AVX2: four pairs or particles at a time
+    avx512 = 2,    ///< the same code with AVX-512VL's 32 vector registers
+};
+
 struct run_settings {
     double timestep = 0;  ///< s; see simulation::timestep_limit()
     double skin = 1e-4;   ///< m, Verlet skin of the neighbour list
@@ -60,6 +70,10 @@ struct run_settings {
     /// Only for tests of the divergence diagnosis: accept a timestep above
     /// the stability limit.
     bool allow_unstable_timestep = false;
+    /// The widest vector loops the kernel may use; it takes the widest of
+    /// them that the CPU has, at run time. Every choice gives the same bits
+    /// (tested); `portable` forces the plain C++ loops.
+    vector_isa vector_loops = vector_isa::avx512;
 };
 
 /// The reference timestep factor of the issue: dt = 0.12 sqrt(m_min / k_n)
@@ -94,10 +108,13 @@ public:
     struct pair_history {
         double s[3];
     };
-    /// A neighbour pair's contact force of the last evaluation.
+    /// A neighbour pair's contact force of the last evaluation. 64 bytes, one
+    /// cache line: the vector pair loop writes it as two 32-byte stores, with
+    /// the flag's word (in_contact and the padding) as 1 or 0.
     struct pair_result {
         double fx, fy, fz, cx, cy, cz, normal;
         std::uint8_t in_contact;
+        std::uint8_t padding[7];
     };
 
     /// Everything the next step depends on, in the kernel's internal order
@@ -177,6 +194,8 @@ public:
     /// run() takes its one-region path.
     bool crushing_enabled() const { return crushing_enabled_; }
     std::size_t neighbour_pairs() const { return pair_j_.size(); }
+    /// The vector loops in use (run_settings::vector_loops and the CPU).
+    vector_isa vector_loops() const { return isa_; }
 
     /// Mean of the two z-wall normal forces over the x–y cross-section [Pa],
     /// compression positive.
@@ -227,6 +246,7 @@ private:
     bool needs_rebuild(double max_displacement2) const;
     [[noreturn]] void throw_too_deep() const;
     void gather(std::size_t i, double f[3], double t[3], double& max_normal) const;
+    void add_wall_forces(std::size_t i, double& fx, double& fy, double& fz, double& fmax) const;
     void check_finite_or_throw() const;
     void handle_crushing();
     void remove_particles(const std::vector<std::size_t>& indices);
@@ -250,12 +270,18 @@ private:
     double radius_scale_at_build_ = 1, radius_scale_ = 1, max_reference_radius_ = 0;
 
     // half neighbour list in compressed rows; j_first_/j_pairs_ list the
-    // pairs in which a particle is the second member
-    std::vector<std::uint32_t> pair_first_, pair_j_, j_first_, j_pairs_;
-    std::vector<pair_history> history_;
+    // pairs in which a particle is the second member; pair_i_ is every
+    // pair's first member (the pair loop runs over pairs, not rows).
+    std::vector<std::uint32_t> pair_first_, pair_j_, pair_i_, j_first_, j_pairs_;
+    // both lists of a particle in one, for the vector gather (index_second_members)
+    std::vector<std::uint32_t> gather_first_, gather_slots_;
+    // shear springs, one array per component (the vector pair loop loads
+    // four pairs' x components at once)
+    std::vector<double> shear_x_, shear_y_, shear_z_;
     std::vector<pair_result> result_;
 
     std::int64_t steps_ = 0, builds_ = 0, crushed_total_ = 0;
+    vector_isa isa_ = vector_isa::portable;  ///< allowed by the settings and the CPU has it
     double crush_margin_ = 0;
     bool crushing_enabled_ = false;
     std::vector<crush_event> pending_events_;
