@@ -17,6 +17,7 @@
 #include <crushprob/core/incomplete_gamma_sum.hpp>
 #include <crushprob/core/quadrature.hpp>
 #include <crushprob/core/result.hpp>
+#include <crushprob/core/shared_tail_nest.hpp>
 #include <crushprob/core/special_functions.hpp>
 #include <crushprob/force/callable.hpp>
 #include <crushprob/force/exponential_tail.hpp>
@@ -995,6 +996,123 @@ log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cu
     return integrate_over_index(log_f, scaled, cuts, tolerance);
 }
 
+/// Scenes whose strength integrals, nested in the size integral, share their
+/// nodes above the force's regime break (core/shared_tail_nest.hpp): Eq. 11's
+/// force with a Weibull strength, per size or not.
+template <class Force, class Strength>
+constexpr bool shares_tail_nodes =
+    std::is_same_v<Force, two_regime_force<typename Force::real_type>> &&
+    (std::is_same_v<Strength, weibull_characteristic_stress_strength<typename Force::real_type>> ||
+     std::is_same_v<Strength, weibull_strength<typename Force::real_type>>);
+
+/// The Weibull scale of Φ [N] at a radius.
+template <class Real>
+Real weibull_scale_at(const weibull_characteristic_stress_strength<Real>& strength, const Real& radius) {
+    return strength.scale(radius);
+}
+template <class Real>
+Real weibull_scale_at(const weibull_strength<Real>& strength, const Real&) {
+    return strength.scale();
+}
+
+/// Below this requested tolerance the shared-node path is not taken: the
+/// 50-digit references of the tests and benchmarks (1e-14 and tighter) stay
+/// those of the adaptive nested path, an algorithm independent of it.
+template <class Real>
+Real shared_tail_tolerance_floor() {
+    return Real(1e-13);
+}
+
+/// Eq. 13 with Eq. 11's force and a Weibull strength: the size integral over
+/// strength integrals whose nodes above the break are formed once
+/// (shared_tail_nodes) and evaluated at every radius index by one expm1 each.
+/// A radius index whose estimate misses its share of the tolerance is
+/// integrated by the adaptive path instead, so the estimate stays that of
+/// converged integrals.
+template <unsigned N, unsigned NOuter, class Force, class Strength, class Size, class Real>
+probability_result<Real> shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_at<Size, Real>& size,
+                                                 const index_cuts<Real>& cuts, const Real& mean_force,
+                                                 const Real& tolerance) {
+    using std::abs;
+    using std::exp;
+    using std::log;
+    const Real inf = std::numeric_limits<Real>::infinity();
+    const auto& terms = sc.force.terms();
+    const Real inner_tolerance = tolerance / 4;
+    const Real beta = -terms.B2 * terms.cos_theta;
+    const Real shape = sc.strength.shape();
+    // The shared nodes end where the remainder bound is 1/256 of the tolerance at
+    // either end of the size range, and are bisected until their estimate is a
+    // quarter of it there (both are checked again at every index).
+    Real end = 0;
+    auto cdf_at = [&](const Real& index) {
+        return weibull_cdf_in_force<Real>(mean_force, weibull_scale_at(sc.strength, size.radius(index)), shape);
+    };
+    auto tail_start = [&](const Real& index) {
+        const Real b = sc.force.break_point(index);
+        return b > 0 ? b : Real(0);
+    };
+    for (const Real& index : {Real(0), Real(1)})
+        end = std::max(end, shared_tail_end(beta, tail_start(index), cdf_at(index), shape, Real(inner_tolerance / 256),
+                                            Real(700 / beta)));
+    shared_tail_nodes<Real, N> tail(beta, Real(Real(N == 15 ? 4 : 8) / beta), end);
+    std::size_t evaluations = 0;
+    for (const Real& index : {Real(0), Real(0.5), Real(1)})
+        evaluations += calibrate(tail, tail_start(index), cdf_at(index), Real(inner_tolerance / 8));
+    probability_result<Real> result;
+    bool within_domain = true;
+    Real worst_inner_error = 0, worst_inner_rounding = 0;
+    force_at<Force, Real> g(sc.force, Real(0));
+    struct index_value {
+        Real value, log_value;
+    };
+    auto inner = [&](const Real& index) -> index_value {
+        const Real density = size.pdf(index);
+        if (!(density > 0)) return {Real(0), -inf};
+        const Real radius = size.radius(index);
+        const Real u0 = index * terms.sin_theta;
+        const Real log_norm = sc.force.is_normalised() ? terms.log_survival(u0) : Real(0);
+        const weibull_cdf_in_force<Real> cdf(mean_force, weibull_scale_at(sc.strength, radius), shape);
+        const auto fast = shared_tail_strength_integral(terms, tail, u0, log_norm, cdf, shape, inner_tolerance);
+        evaluations += fast.evaluations;
+        if (fast.converged) {
+            worst_inner_error = std::max(worst_inner_error, Real(fast.error / fast.value));
+            const Real v = density * fast.value;
+            return {v, Real(log(density) + log(fast.value))};
+        }
+        g.rebind(index);
+        const strength_at<Strength, Real> h(sc.strength, radius);
+        const auto adaptive = strength_integral(g, h, mean_force, inner_tolerance);
+        evaluations += adaptive.evaluations;
+        within_domain = within_domain && adaptive.within_domain;
+        worst_inner_error = std::max(worst_inner_error, adaptive.rel_error);
+        worst_inner_rounding = std::max(worst_inner_rounding, adaptive.rounding);
+        return {Real(0), Real(log(density) + adaptive.log_value)};
+    };
+    auto log_f = [&](const Real& index) { return inner(index).log_value; };
+    auto scaled_f = [&](const Real& index, const Real& shift, const Real& inverse_scale) {
+        const index_value v = inner(index);
+        if (v.value > 0 && inverse_scale > 0) return Real(v.value * inverse_scale);
+        return v.log_value == -inf ? Real(0) : Real(exp(v.log_value - shift));
+    };
+    const auto outer = integrate_over_index_with<NOuter>(log_f, scaled_f, cuts, Real(tolerance / 2));
+    // Rounding: ln g is summed from ln A2 + B2 u (or ln of the Gaussian's weight
+    // and z²/2) and e^{−βt} from βt, over the nodes that carry the integral.
+    const Real z_low = (terms.sin_theta < 0 ? terms.sin_theta : Real(0)) - terms.mu;
+    const Real z_high = terms.u_break - terms.mu;
+    const Real z = std::max(abs(z_low), abs(z_high)) / terms.sigma;
+    auto size_of = [](const Real& v) { return (boost::math::isfinite)(v) ? Real(abs(v)) : Real(0); };
+    const Real magnitude = std::max(size_of(terms.log_a2) + abs(terms.B2) * (abs(terms.u_break) + abs(terms.sin_theta)) +
+                                        beta * tail.end / 4,
+                                    Real(size_of(terms.log_gauss) + z * z / 2));
+    worst_inner_rounding = std::max(worst_inner_rounding, integrand_rounding(magnitude, Real(0)));
+    result.evaluations = evaluations;
+    result.within_domain = within_domain;
+    finish(result, outer.value, outer.log_value, Real(outer.rel_error + worst_inner_error),
+           Real(outer.rounding + worst_inner_rounding));
+    return result;
+}
+
 /// P(F̄) of any scene: the integrals its models leave, each with the Kronrod
 /// order its own share of the tolerance wants.
 template <class Force, class Strength, class Size, class Real>
@@ -1054,6 +1172,16 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             // Eq. 13: strength integral inside the size integral; the tolerance is
             // shared so that the inner errors, compounded, stay within it.
             cuts.sort_unique();
+            if constexpr (shares_tail_nodes<Force, Strength>) {
+                if (tolerance >= shared_tail_tolerance_floor<Real>()) {
+                    // The orders with_kronrod_order gives the inner share; outside, 21
+                    // points where it gives 31: the size integrand is smooth in I, and its
+                    // 10-point Gauss estimate meets the tolerance on one panel.
+                    if (tolerance / 4 >= Real(1e-7))
+                        return shared_tail_probability<15, 15>(sc, size, cuts, mean_force, tolerance);
+                    return shared_tail_probability<31, 21>(sc, size, cuts, mean_force, tolerance);
+                }
+            }
             const Real inner_tolerance = tolerance / 4;
             Real worst_inner_error = 0, worst_inner_rounding = 0;
             auto log_integrand = [&](const Real& index) {

@@ -1,0 +1,350 @@
+#ifndef CRUSHPROB_CORE_SHARED_TAIL_NEST_HPP
+#define CRUSHPROB_CORE_SHARED_TAIL_NEST_HPP
+
+/// \file
+/// Eq. 13 for Eq. 11's force with a Weibull strength: the strength integral at
+/// one radius index of the size integral, with the nodes above the force's
+/// regime break shared by every radius index.
+///
+/// By parts the strength integral at radius index I is
+///   ∫_0^∞ g(x | I) H(x F̄ | R(I)) dx,   H = 1 − e^{−(xF̄/λ(R))^m}.
+/// Above the break x* = (u_b − I sin θ)/cos θ, with x = x* + t the force's
+/// variable is u = u_b + t cos θ, so g = A2 e^{B2 u_b} e^{−βt} (β = −B2 cos θ)
+/// is one function of t for every I: its nodes, weights and e^{−βt} are formed
+/// once per F̄, and each (I, t) pair costs H alone, a product and an expm1.
+/// Below the break, x ∈ [0, x*], the Gaussian regime is integrated on its own
+/// panels (x* moves with I). The error of each part is |K − G| of its panels,
+/// the remainder beyond the shared nodes' end is bounded in closed form, and a
+/// radius index whose estimate misses the tolerance reports it, for the caller
+/// to integrate that index adaptively instead.
+
+#include <crushprob/core/gauss_kronrod.hpp>
+#include <crushprob/core/special_functions.hpp>
+#include <crushprob/force/two_regime.hpp>
+
+#include <boost/math/special_functions/expm1.hpp>
+#include <boost/math/tools/precision.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <limits>
+#include <utility>
+
+namespace crushprob {
+namespace detail {
+
+/// e^x for the inner loops: for double an inlined Cody–Waite reduction
+/// x = k ln 2 + r, |r| ≤ ln 2/2, with e^r by its Taylor series to r^13/13!
+/// (the first omitted term under 5e-18 of it), about 25 instructions against
+/// the 45 and a call of the C library's; 1.6 ulp at most (checked against long
+/// double in tests/unit/test_shared_tail_nest.cpp). Outside |x| ≤ 700 the
+/// C library's. Other types take std::exp.
+template <class Real>
+Real inner_exp(const Real& x) {
+    using std::exp;
+    return exp(x);
+}
+inline double inner_exp(double x) {
+    if (!(x >= -700 && x <= 700)) return std::exp(x);
+    constexpr double log2e = 1.4426950408889634, ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+    constexpr double shifter = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
+    const double kd = (x * log2e + shifter) - shifter;
+    const double r = (x - kd * ln2_hi) - kd * ln2_lo;
+    constexpr double c[14] = {1.0,
+                              1.0,
+                              1.0 / 2,
+                              1.0 / 6,
+                              1.0 / 24,
+                              1.0 / 120,
+                              1.0 / 720,
+                              1.0 / 5040,
+                              1.0 / 40320,
+                              1.0 / 362880,
+                              1.0 / 3628800,
+                              1.0 / 39916800,
+                              1.0 / 479001600,
+                              1.0 / 6227020800.0};
+    double p = c[13];
+    for (int k = 12; k >= 0; --k) p = p * r + c[k];
+    // 2^k by its bits: |k| ≤ 1010 here, so k + 1023 is a normal exponent.
+    const long long k = static_cast<long long>(kd);
+    const unsigned long long bits = static_cast<unsigned long long>(k + 1023) << 52;
+    double scale;
+    std::memcpy(&scale, &bits, sizeof scale);
+    return p * scale;
+}
+
+/// 1 − e^{−h} for h ≥ 0, the Weibull cdf of cumulative hazard h. For double,
+/// where the glibc expm1 costs about 70 instructions: above h = 1/2 as
+/// 1 − e^{−h} (e^{−h} ≤ 0.61 then, so the difference loses under one bit), 1
+/// beyond h = 40 (e^{−h} below ε/1e1), and below 1/2 by its Taylor series to
+/// h^15/15!, whose first omitted term is under 2e-18 of the sum.
+template <class Real>
+Real weibull_cdf_of_hazard(const Real& h) {
+    return -boost::math::expm1(Real(-h));
+}
+inline double weibull_cdf_of_hazard(double h) {
+    if (h > 40) return 1;
+    if (h > 0.5) return 1 - inner_exp(-h);
+    // Σ_{n=1}^{15} (−1)^{n+1} hⁿ/n!, by Horner.
+    constexpr double c[15] = {1.0,
+                              -1.0 / 2,
+                              1.0 / 6,
+                              -1.0 / 24,
+                              1.0 / 120,
+                              -1.0 / 720,
+                              1.0 / 5040,
+                              -1.0 / 40320,
+                              1.0 / 362880,
+                              -1.0 / 3628800,
+                              1.0 / 39916800,
+                              -1.0 / 479001600,
+                              1.0 / 6227020800.0,
+                              -1.0 / 87178291200.0,
+                              1.0 / 1307674368000.0};
+    double p = c[14];
+    for (int k = 13; k >= 0; --k) p = p * h + c[k];
+    return p * h;
+}
+
+/// The Weibull cdf of Φ = x F̄ at one radius as a function of the normalised
+/// force x: 1 − e^{−(x r)^m} with r = F̄/λ formed once per radius (the models
+/// divide by λ, and form it with a power, at every call).
+template <class Real>
+struct weibull_cdf_in_force {
+    Real rate = 0, shape = 1;
+    int integer_shape = 0;  // m when it is a small integer (a product beats pow), else 0
+
+    weibull_cdf_in_force(const Real& mean_force, const Real& scale, const Real& m)
+        : rate(mean_force / scale), shape(m), integer_shape(small_integer(m)) {}
+
+    /// (x r)^m, the cumulative hazard; an upper bound of the cdf too.
+    Real hazard(const Real& x) const {
+        using std::pow;
+        const Real z = x * rate;
+        if (integer_shape == 3) return z * z * z;
+        if (integer_shape > 0) {
+            Real p = z;
+            for (int k = 1; k < integer_shape; ++k) p *= z;
+            return p;
+        }
+        return pow(z, shape);
+    }
+    Real operator()(const Real& x) const { return weibull_cdf_of_hazard(hazard(x)); }
+
+private:
+    static int small_integer(const Real& m) {
+        using std::floor;
+        return m >= 1 && m <= 8 && floor(m) == m ? static_cast<int>(m) : 0;
+    }
+};
+
+/// The Kronrod nodes of t ∈ [0, end] above the break, graded from t = 0 (the
+/// first panel `first` wide, each next 4 times wider, the last cut at `end`),
+/// with the Kronrod and embedded Gauss weights multiplied by the half width and
+/// by e^{−βt}: the exponential regime up to its constant factor. Panels are
+/// bisected by `calibrate` where the integrand at some radius wants it.
+template <class Real, unsigned N, std::size_t Capacity = 12>
+struct shared_tail_nodes {
+    std::array<Real, N * Capacity> t{}, kronrod{}, gauss{};
+    std::array<Real, Capacity> lower{}, upper{};
+    std::size_t panels = 0;
+    Real beta = 0, end = 0;
+
+    shared_tail_nodes(const Real& decay_rate, const Real& first, const Real& end_) : beta(decay_rate) {
+        Real a = 0, width = first;
+        while (a < end_ && panels < Capacity / 2) {
+            const Real b = end_ - a > width && panels + 1 < Capacity / 2 ? Real(a + width) : end_;
+            form(panels++, a, b);
+            a = b;
+            width *= 4;
+        }
+        end = a;
+    }
+
+    /// Bisects panel p into itself and a new last panel; false when full.
+    bool split(std::size_t p) {
+        if (panels == Capacity) return false;
+        const Real a = lower[p], b = upper[p], mid = (a + b) / 2;
+        if (!(mid > a && mid < b)) return false;
+        form(p, a, mid);
+        form(panels++, mid, b);
+        return true;
+    }
+
+private:
+    void form(std::size_t p, const Real& a, const Real& b) {
+        using std::exp;
+        const auto& rule = kronrod_rule<Real, N>::get();
+        lower[p] = a;
+        upper[p] = b;
+        const Real centre = (a + b) / 2, half = (b - a) / 2;
+        for (unsigned i = 0; i < N; ++i) {
+            const std::size_t j = p * N + i;
+            t[j] = centre + half * rule.node[i];
+            const Real decay = exp(-beta * t[j]);
+            kronrod[j] = half * rule.kronrod[i] * decay;
+            gauss[j] = half * rule.gauss[i] * decay;
+        }
+    }
+};
+
+/// The Kronrod sum and |K − G| of panel p of the shared nodes for the cdf at one
+/// radius, whose exponential regime starts at x_tail.
+template <class Real, unsigned N, std::size_t Capacity, class Cdf>
+std::pair<Real, Real> shared_tail_panel(const shared_tail_nodes<Real, N, Capacity>& tail, std::size_t p,
+                                        const Real& x_tail, const Cdf& cdf) {
+    using std::abs;
+    Real k_sum = 0, g_sum = 0;
+    for (unsigned i = 0; i < N; ++i) {
+        const std::size_t j = p * N + i;
+        const Real h = cdf(Real(x_tail + tail.t[j]));
+        k_sum += tail.kronrod[j] * h;
+        g_sum += tail.gauss[j] * h;
+    }
+    return {k_sum, Real(abs(k_sum - g_sum))};
+}
+
+/// Bisects the shared panels of largest |K − G| until their sum is within
+/// `tolerance` of their value for the cdf at one radius (or the set is full).
+/// Returns the evaluations spent.
+template <class Real, unsigned N, std::size_t Capacity, class Cdf>
+std::size_t calibrate(shared_tail_nodes<Real, N, Capacity>& tail, const Real& x_tail, const Cdf& cdf,
+                      const Real& tolerance) {
+    std::array<Real, Capacity> value{}, error{};
+    auto evaluate = [&](std::size_t p) {
+        const auto r = shared_tail_panel(tail, p, x_tail, cdf);
+        value[p] = r.first;
+        error[p] = r.second;
+    };
+    for (std::size_t p = 0; p < tail.panels; ++p) evaluate(p);
+    std::size_t evaluations = tail.panels * N;
+    for (;;) {
+        Real sum = 0, total = 0;
+        std::size_t worst = 0;
+        for (std::size_t p = 0; p < tail.panels; ++p) {
+            sum += value[p];
+            total += error[p];
+            if (error[p] > error[worst]) worst = p;
+        }
+        if (!(total > tolerance * sum) || !tail.split(worst)) return evaluations;
+        evaluate(worst);
+        evaluate(tail.panels - 1);
+        evaluations += 2 * N;
+    }
+}
+
+/// Bounds of ∫_T^∞ e^{−βt} H(x_tail + t) dt, the part beyond the shared nodes:
+/// H rises, so it is at least e^{−βT} H(x_T)/β, and at most
+/// e^{−βT} min(1/β, ∫_0^∞ e^{−βs} (r(x_T + s))^m ds) since H ≤ 1 and H ≤ its
+/// hazard, with (x_T + s)^m ≤ x_T^m e^{ms/x_T} where β x_T > m. Their midpoint
+/// is added to the integral and their half distance to its error.
+template <class Real>
+struct tail_remainder {
+    Real value = 0, error = 0;
+};
+template <class Real, class Cdf>
+tail_remainder<Real> shared_tail_remainder(const Real& beta, const Real& end, const Real& x_tail, const Cdf& cdf,
+                                           const Real& shape) {
+    using std::exp;
+    const Real x_end = x_tail + end;
+    const Real decay = exp(-beta * end);
+    Real upper = decay / beta;
+    if (beta * x_end > shape) {
+        const Real by_hazard = decay * cdf.hazard(x_end) / (beta - shape / x_end);
+        if (by_hazard < upper) upper = by_hazard;
+    }
+    Real lower = decay * cdf(x_end) / beta;
+    if (lower > upper) lower = upper;  // rounding only: H ≤ its hazard
+    return {Real((lower + upper) / 2), Real((upper - lower) / 2)};
+}
+
+/// Where the shared nodes may end: the least T at which the remainder's error
+/// is `share` of a lower bound of the integral above the break,
+/// ∫_0^T e^{−βt} H dt ≥ H(x_tail + 1/β) (e^{−1} − e^{−βT})/β (H rises with t).
+/// Found by steps of ln(ratio/share)/β from 2/β; at most `longest`.
+template <class Real, class Cdf>
+Real shared_tail_end(const Real& beta, const Real& x_tail, const Cdf& cdf, const Real& shape, const Real& share,
+                     const Real& longest) {
+    using std::exp;
+    using std::log;
+    const Real rise = cdf(Real(x_tail + 1 / beta));
+    Real end = 2 / beta, previous = 0;
+    for (int k = 0; k < 32 && end < longest; ++k) {
+        const Real lower = rise * (exp(Real(-1)) - exp(-beta * end)) / beta;
+        const Real ratio = shared_tail_remainder(beta, end, x_tail, cdf, shape).error / lower;
+        if (!(ratio > share) || !(boost::math::isfinite)(ratio)) break;  // no rise: the caller's check decides
+        previous = end;
+        end += log(Real(ratio / share)) / beta;
+        if (!(end > previous)) break;
+    }
+    return end < longest ? end : longest;
+}
+
+/// The strength integral at one radius index, its estimated absolute error and
+/// cost; `converged` is false where the estimate misses the tolerance or the
+/// value is not a normal number well above underflow (the caller then
+/// integrates that index by the adaptive, log-space-capable path).
+template <class Real>
+struct shared_tail_integral {
+    Real value = 0, error = 0;
+    std::size_t evaluations = 0;
+    bool converged = false;
+};
+
+/// ∫_0^∞ g(x | I) H(x) dx for Eq. 11's g at the radius index whose offset of u
+/// is u0 = I sin θ, divided by the conditional mass e^{log_norm} (0 for the
+/// model as printed), with the shared nodes above the break.
+template <class Real, unsigned N, std::size_t Capacity, class Cdf>
+shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<Real>& terms,
+                                                         const shared_tail_nodes<Real, N, Capacity>& tail,
+                                                         const Real& u0, const Real& log_norm, const Cdf& cdf,
+                                                         const Real& shape, const Real& tolerance) {
+    using std::exp;
+    shared_tail_integral<Real> out;
+    const Real x_break = (terms.u_break - u0) / terms.cos_theta;
+    const Real x_tail = x_break > 0 ? x_break : Real(0);
+    const Real u_tail = x_break > 0 ? terms.u_break : u0;
+    // The exponential regime's factor at x_tail, A2 e^{B2 u}: e^{−βt} is in the weights.
+    const Real factor = exp(terms.log_a2 + terms.B2 * u_tail - log_norm);
+    Real tail_value = 0, tail_error = 0;
+    for (std::size_t p = 0; p < tail.panels; ++p) {
+        const auto r = shared_tail_panel(tail, p, x_tail, cdf);
+        tail_value += r.first;
+        tail_error += r.second;
+    }
+    out.evaluations = tail.panels * N;
+    tail_value *= factor;
+    tail_error *= factor;
+    const auto remainder = shared_tail_remainder(tail.beta, tail.end, x_tail, cdf, shape);
+    tail_value += factor * remainder.value;
+    // The Gaussian regime below the break, on its own panels.
+    Real sum = tail_value;
+    Real error = tail_error + factor * remainder.error;
+    if (x_break > 0 && terms.log_gauss > -std::numeric_limits<Real>::infinity()) {
+        const Real inverse_sigma = 1 / terms.sigma;
+        const Real log_gauss = terms.log_gauss - log_norm;
+        auto f = [&](const Real& x) {
+            const Real z = (x * terms.cos_theta + u0 - terms.mu) * inverse_sigma;
+            return inner_exp(Real(log_gauss - z * z / 2)) * cdf(x);
+        };
+        panel_set<Real, N, 16> below;
+        below.add(f, Real(0), x_break);
+        // Refining below the break cannot help where the part above misses already.
+        if (!(error > tolerance * tail_value / 2)) below.refine(f, tolerance, tail_value, error);
+        out.evaluations += below.evaluations();
+        sum += below.value();
+        error += below.error();
+    }
+    out.value = sum;
+    out.error = error;
+    out.converged = (boost::math::isfinite)(sum) && sum >= safe_log_threshold<Real>() && error <= tolerance * sum;
+    return out;
+}
+
+}  // namespace detail
+}  // namespace crushprob
+
+#endif
