@@ -1025,18 +1025,18 @@ Real shared_tail_tolerance_floor() {
 
 /// Eq. 13 with Eq. 11's force and a Weibull strength: the size integral over
 /// strength integrals whose nodes above the break are formed once
-/// (shared_tail_nodes) and evaluated at every radius index by one expm1 each.
-/// A radius index whose estimate misses its share of the tolerance is
+/// (shared_tail_nodes) and evaluated at every radius index by one Weibull cdf
+/// each. A radius index whose estimate misses its share of the tolerance is
 /// integrated by the adaptive path instead, so the estimate stays that of
-/// converged integrals.
-template <unsigned N, unsigned NOuter, class Force, class Strength, class Size, class Real>
-probability_result<Real> shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_at<Size, Real>& size,
-                                                 const index_cuts<Real>& cuts, const Real& mean_force,
-                                                 const Real& tolerance) {
+/// converged integrals. Returns false, with `result` untouched and the
+/// evaluations spent added to `evaluations`, where a value leaves the range of
+/// normal numbers: the log-space nest then takes the point.
+template <unsigned NBelow, unsigned N, unsigned NOuter, class Force, class Strength, class Size, class Real>
+bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_at<Size, Real>& size,
+                             const index_cuts<Real>& cuts, const Real& mean_force, const Real& tolerance,
+                             probability_result<Real>& result, std::size_t& evaluations) {
     using std::abs;
-    using std::exp;
     using std::log;
-    const Real inf = std::numeric_limits<Real>::infinity();
     const auto& terms = sc.force.terms();
     const Real inner_tolerance = tolerance / 4;
     const Real beta = -terms.B2 * terms.cos_theta;
@@ -1056,29 +1056,26 @@ probability_result<Real> shared_tail_probability(const scene<Force, Strength, Si
         end = std::max(end, shared_tail_end(beta, tail_start(index), cdf_at(index), shape, Real(inner_tolerance / 256),
                                             Real(700 / beta)));
     shared_tail_nodes<Real, N> tail(beta, Real(Real(N == 15 ? 4 : 8) / beta), end);
-    std::size_t evaluations = 0;
     for (const Real& index : {Real(0), Real(0.5), Real(1)})
         evaluations += calibrate(tail, tail_start(index), cdf_at(index), Real(inner_tolerance / 8));
-    probability_result<Real> result;
-    bool within_domain = true;
+    bool within_domain = true, in_range = true;
     Real worst_inner_error = 0, worst_inner_rounding = 0;
     force_at<Force, Real> g(sc.force, Real(0));
-    struct index_value {
-        Real value, log_value;
-    };
-    auto inner = [&](const Real& index) -> index_value {
+    // k(I) times the strength integral at I, itself: every value the path accepts
+    // is a normal number, so the size integral needs no scale (and no end values
+    // to find one).
+    auto integrand = [&](const Real& index) -> Real {
         const Real density = size.pdf(index);
-        if (!(density > 0)) return {Real(0), -inf};
+        if (!(density > 0)) return Real(0);
         const Real radius = size.radius(index);
         const Real u0 = index * terms.sin_theta;
         const Real log_norm = sc.force.is_normalised() ? terms.log_survival(u0) : Real(0);
         const weibull_cdf_in_force<Real> cdf(mean_force, weibull_scale_at(sc.strength, radius), shape);
-        const auto fast = shared_tail_strength_integral(terms, tail, u0, log_norm, cdf, shape, inner_tolerance);
+        const auto fast = shared_tail_strength_integral<NBelow>(terms, tail, u0, log_norm, cdf, shape, inner_tolerance);
         evaluations += fast.evaluations;
         if (fast.converged) {
             worst_inner_error = std::max(worst_inner_error, Real(fast.error / fast.value));
-            const Real v = density * fast.value;
-            return {v, Real(log(density) + log(fast.value))};
+            return density * fast.value;
         }
         g.rebind(index);
         const strength_at<Strength, Real> h(sc.strength, radius);
@@ -1087,30 +1084,38 @@ probability_result<Real> shared_tail_probability(const scene<Force, Strength, Si
         within_domain = within_domain && adaptive.within_domain;
         worst_inner_error = std::max(worst_inner_error, adaptive.rel_error);
         worst_inner_rounding = std::max(worst_inner_rounding, adaptive.rounding);
-        return {Real(0), Real(log(density) + adaptive.log_value)};
+        if (!(adaptive.value >= safe_log_threshold<Real>())) in_range = false;  // only the log-space nest holds it
+        return density * adaptive.value;
     };
-    auto log_f = [&](const Real& index) { return inner(index).log_value; };
-    auto scaled_f = [&](const Real& index, const Real& shift, const Real& inverse_scale) {
-        const index_value v = inner(index);
-        if (v.value > 0 && inverse_scale > 0) return Real(v.value * inverse_scale);
-        return v.log_value == -inf ? Real(0) : Real(exp(v.log_value - shift));
-    };
-    const auto outer = integrate_over_index_with<NOuter>(log_f, scaled_f, cuts, Real(tolerance / 2));
+    panel_set<Real, NOuter> panels;
+    Real a = 0;
+    for (std::size_t k = 0; k <= cuts.count; ++k) {
+        const Real b = k < cuts.count ? cuts.at[k] : Real(1);
+        panels.add(integrand, a, b);
+        a = b;
+    }
+    panels.refine(integrand, Real(tolerance / 2));
+    const Real sum = panels.value();
+    if (!in_range || !(sum >= safe_log_threshold<Real>()) || !(boost::math::isfinite)(sum)) return false;
     // Rounding: ln g is summed from ln A2 + B2 u (or ln of the Gaussian's weight
     // and z²/2) and e^{−βt} from βt, over the nodes that carry the integral.
     const Real z_low = (terms.sin_theta < 0 ? terms.sin_theta : Real(0)) - terms.mu;
     const Real z_high = terms.u_break - terms.mu;
     const Real z = std::max(abs(z_low), abs(z_high)) / terms.sigma;
     auto size_of = [](const Real& v) { return (boost::math::isfinite)(v) ? Real(abs(v)) : Real(0); };
-    const Real magnitude = std::max(size_of(terms.log_a2) + abs(terms.B2) * (abs(terms.u_break) + abs(terms.sin_theta)) +
-                                        beta * tail.end / 4,
-                                    Real(size_of(terms.log_gauss) + z * z / 2));
+    const Real norm = sc.force.is_normalised()
+                          ? std::max(size_of(terms.log_survival(Real(0))), size_of(terms.log_survival(terms.sin_theta)))
+                          : Real(0);
+    const Real magnitude = norm + std::max(size_of(terms.log_a2) +
+                                               abs(terms.B2) * (abs(terms.u_break) + abs(terms.sin_theta)) +
+                                               beta * tail.end / 4,
+                                           Real(size_of(terms.log_gauss) + z * z / 2));
     worst_inner_rounding = std::max(worst_inner_rounding, integrand_rounding(magnitude, Real(0)));
     result.evaluations = evaluations;
     result.within_domain = within_domain;
-    finish(result, outer.value, outer.log_value, Real(outer.rel_error + worst_inner_error),
-           Real(outer.rounding + worst_inner_rounding));
-    return result;
+    finish(result, sum, Real(log(sum)), Real(panels.error() / sum + worst_inner_error),
+           Real(integrand_rounding(Real(0), Real(0)) + worst_inner_rounding));
+    return true;
 }
 
 /// P(F̄) of any scene: the integrals its models leave, each with the Kronrod
@@ -1177,9 +1182,12 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                     // The orders with_kronrod_order gives the inner share; outside, 21
                     // points where it gives 31: the size integrand is smooth in I, and its
                     // 10-point Gauss estimate meets the tolerance on one panel.
-                    if (tolerance / 4 >= Real(1e-7))
-                        return shared_tail_probability<15, 15>(sc, size, cuts, mean_force, tolerance);
-                    return shared_tail_probability<31, 21>(sc, size, cuts, mean_force, tolerance);
+                    const bool done = tolerance / 4 >= Real(1e-7)
+                                          ? shared_tail_probability<15, 15, 15>(sc, size, cuts, mean_force, tolerance, result,
+                                                                            evaluations)
+                                          : shared_tail_probability<31, 31, 21>(sc, size, cuts, mean_force, tolerance, result,
+                                                                            evaluations);
+                    if (done) return result;
                 }
             }
             const Real inner_tolerance = tolerance / 4;

@@ -11,7 +11,8 @@
 /// Above the break x* = (u_b − I sin θ)/cos θ, with x = x* + t the force's
 /// variable is u = u_b + t cos θ, so g = A2 e^{B2 u_b} e^{−βt} (β = −B2 cos θ)
 /// is one function of t for every I: its nodes, weights and e^{−βt} are formed
-/// once per F̄, and each (I, t) pair costs H alone, a product and an expm1.
+/// once per F̄, and each (I, t) pair costs H alone: a cube and either a short
+/// series or one exponential.
 /// Below the break, x ∈ [0, x*], the Gaussian regime is integrated on its own
 /// panels (x* moves with I). The error of each part is |K − G| of its panels,
 /// the remainder beyond the shared nodes' end is bounded in closed form, and a
@@ -35,12 +36,13 @@
 namespace crushprob {
 namespace detail {
 
-/// e^x for the inner loops: for double an inlined Cody–Waite reduction
-/// x = k ln 2 + r, |r| ≤ ln 2/2, with e^r by its Taylor series to r^13/13!
-/// (the first omitted term under 5e-18 of it), about 25 instructions against
-/// the 45 and a call of the C library's; 1.6 ulp at most (checked against long
-/// double in tests/unit/test_shared_tail_nest.cpp). Outside |x| ≤ 700 the
-/// C library's. Other types take std::exp.
+/// e^x for the inner loops: for double an inlined reduction x = (8k + j) ln 2/8 + r,
+/// |r| ≤ ln 2/16, e^x = 2^k 2^{j/8} e^r with e^r by its Taylor series to r^8/8!
+/// (the first omitted term under 2e-18 of it), evaluated in independent halves
+/// (the node loops are bound by the latency of such chains): about half the
+/// instructions of the C library's exp and no call; under 2 ulp (checked against
+/// 50 digits in tests/unit/test_shared_tail_nest.cpp). Outside |x| ≤ 700 the C
+/// library's. Other types take std::exp.
 template <class Real>
 Real inner_exp(const Real& x) {
     using std::exp;
@@ -48,37 +50,38 @@ Real inner_exp(const Real& x) {
 }
 inline double inner_exp(double x) {
     if (!(x >= -700 && x <= 700)) return std::exp(x);
-    constexpr double log2e = 1.4426950408889634, ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+    constexpr double eight_log2e = 11.541560327111707, ln2_8_hi = 8.66433975461404770613e-02,
+                     ln2_8_lo = 2.38526866158823462503e-11;
     constexpr double shifter = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
-    const double kd = (x * log2e + shifter) - shifter;
-    const double r = (x - kd * ln2_hi) - kd * ln2_lo;
-    constexpr double c[14] = {1.0,
-                              1.0,
-                              1.0 / 2,
-                              1.0 / 6,
-                              1.0 / 24,
-                              1.0 / 120,
-                              1.0 / 720,
-                              1.0 / 5040,
-                              1.0 / 40320,
-                              1.0 / 362880,
-                              1.0 / 3628800,
-                              1.0 / 39916800,
-                              1.0 / 479001600,
-                              1.0 / 6227020800.0};
-    double p = c[13];
-    for (int k = 12; k >= 0; --k) p = p * r + c[k];
-    // 2^k by its bits: |k| ≤ 1010 here, so k + 1023 is a normal exponent.
-    const long long k = static_cast<long long>(kd);
+    // 2^{j/8}, j = 0 … 7, correctly rounded.
+    constexpr double root[8] = {1.0,
+                                1.0905077326652577,
+                                1.189207115002721,
+                                1.2968395546510096,
+                                1.4142135623730951,
+                                1.5422108254079407,
+                                1.681792830507429,
+                                1.8340080864093424};
+    const double nd = (x * eight_log2e + shifter) - shifter;
+    const double r = (x - nd * ln2_8_hi) - nd * ln2_8_lo;
+    const long long n = static_cast<long long>(nd);
+    const long long k = n >> 3;  // floor(n/8): arithmetic shift
+    const int j = static_cast<int>(n & 7);
+    // e^r − 1, so that the table value is added to a small correction.
+    const double r2 = r * r, r4 = r2 * r2;
+    const double low = r + r2 * (0.5 + r * (1.0 / 6));
+    const double high = (1.0 / 24 + r * (1.0 / 120)) + r2 * (1.0 / 720 + r * (1.0 / 5040)) + r4 * (1.0 / 40320);
+    const double e_r_minus_one = low + r4 * high;
+    // 2^k by its bits: |k| ≤ 127 ·8 here, so k + 1023 is a normal exponent.
     const unsigned long long bits = static_cast<unsigned long long>(k + 1023) << 52;
     double scale;
     std::memcpy(&scale, &bits, sizeof scale);
-    return p * scale;
+    return (root[j] + root[j] * e_r_minus_one) * scale;
 }
 
 /// 1 − e^{−h} for h ≥ 0, the Weibull cdf of cumulative hazard h. For double,
 /// where the glibc expm1 costs about 70 instructions: above h = 1/2 as
-/// 1 − e^{−h} (e^{−h} ≤ 0.61 then, so the difference loses under one bit), 1
+/// 1 − e^{−h} (e^{−h} ≤ 0.61 there, so the difference loses under one bit), 1
 /// beyond h = 40 (e^{−h} below ε/1e1), and below 1/2 by its Taylor series to
 /// h^15/15!, whose first omitted term is under 2e-18 of the sum.
 template <class Real>
@@ -88,8 +91,9 @@ Real weibull_cdf_of_hazard(const Real& h) {
 inline double weibull_cdf_of_hazard(double h) {
     if (h > 40) return 1;
     if (h > 0.5) return 1 - inner_exp(-h);
-    // Σ_{n=1}^{15} (−1)^{n+1} hⁿ/n!, by Horner.
-    constexpr double c[15] = {1.0,
+    // Σ_{n=1}^{15} (−1)^{n+1} hⁿ/n! = h q(h), q by Estrin's scheme (the node loops
+    // are bound by the latency of a 15-step Horner chain).
+    constexpr double a[15] = {1.0,
                               -1.0 / 2,
                               1.0 / 6,
                               -1.0 / 24,
@@ -104,9 +108,12 @@ inline double weibull_cdf_of_hazard(double h) {
                               1.0 / 6227020800.0,
                               -1.0 / 87178291200.0,
                               1.0 / 1307674368000.0};
-    double p = c[14];
-    for (int k = 13; k >= 0; --k) p = p * h + c[k];
-    return p * h;
+    const double h2 = h * h, h4 = h2 * h2, h8 = h4 * h4;
+    const double p01 = a[0] + a[1] * h, p23 = a[2] + a[3] * h, p45 = a[4] + a[5] * h, p67 = a[6] + a[7] * h;
+    const double p89 = a[8] + a[9] * h, p1011 = a[10] + a[11] * h, p1213 = a[12] + a[13] * h;
+    const double q0 = (p01 + p23 * h2) + (p45 + p67 * h2) * h4;
+    const double q1 = (p89 + p1011 * h2) + (p1213 + a[14] * h2) * h4;
+    return h * (q0 + q1 * h8);
 }
 
 /// The Weibull cdf of Φ = x F̄ at one radius as a function of the normalised
@@ -297,7 +304,7 @@ struct shared_tail_integral {
 /// ∫_0^∞ g(x | I) H(x) dx for Eq. 11's g at the radius index whose offset of u
 /// is u0 = I sin θ, divided by the conditional mass e^{log_norm} (0 for the
 /// model as printed), with the shared nodes above the break.
-template <class Real, unsigned N, std::size_t Capacity, class Cdf>
+template <unsigned NBelow, class Real, unsigned N, std::size_t Capacity, class Cdf>
 shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<Real>& terms,
                                                          const shared_tail_nodes<Real, N, Capacity>& tail,
                                                          const Real& u0, const Real& log_norm, const Cdf& cdf,
@@ -330,7 +337,7 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
             const Real z = (x * terms.cos_theta + u0 - terms.mu) * inverse_sigma;
             return inner_exp(Real(log_gauss - z * z / 2)) * cdf(x);
         };
-        panel_set<Real, N, 16> below;
+        panel_set<Real, NBelow, 16> below;
         below.add(f, Real(0), x_break);
         // Refining below the break cannot help where the part above misses already.
         if (!(error > tolerance * tail_value / 2)) below.refine(f, tolerance, tail_value, error);

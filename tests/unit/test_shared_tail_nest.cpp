@@ -1,0 +1,254 @@
+// The size-nested path of Eq. 13 with Eq. 11's force and a Weibull strength
+// (core/shared_tail_nest.hpp, detail::shared_tail_probability): the strength
+// integrals at the size nodes share their nodes above the regime break. Its
+// inlined exp and Weibull cdf are checked against 50 digits; its strength
+// integral at one radius and its P(F̄) against the adaptive path run in
+// cpp_bin_float_50 (below the shared path's tolerance floor, so an independent
+// algorithm), including scenes that reach its special cases (no Gaussian
+// regime, the break below f = 0 for part of the radii, a non-integer and a steep
+// shape, a normalised force, a strength independent of size); and it must not
+// allocate.
+
+#include <crushprob/core/shared_tail_nest.hpp>
+#include <crushprob/force/two_regime.hpp>
+#include <crushprob/probability.hpp>
+#include <crushprob/size/uniform_radius.hpp>
+#include <crushprob/strength/weibull.hpp>
+#include <crushprob/strength/weibull_characteristic_stress.hpp>
+
+#include <crushprob_test_support.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <string>
+#include <vector>
+
+// Every heap allocation of this test binary is counted (as in test_fast_paths).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+namespace {
+std::atomic<long> allocations{0};
+}
+void* operator new(std::size_t size) {
+    ++allocations;
+    if (void* p = std::malloc(size ? size : 1)) return p;
+    throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using crushprob_test::reference_real;
+
+namespace {
+
+constexpr double epsilon = 2.220446049250313e-16;
+
+template <class Real>
+crushprob::evaluation_options<Real> options(const Real& tolerance) {
+    crushprob::evaluation_options<Real> o;
+    o.relative_tolerance = tolerance;
+    return o;
+}
+
+double true_error(const crushprob::probability_result<double>& r, const reference_real& log_reference) {
+    using std::abs;
+    const reference_real d = abs(reference_real(r.log_value) - log_reference);
+    return static_cast<double>(d < 1e-3 ? reference_real(abs(expm1(d))) : d);
+}
+
+/// Eq. 11's parameters; the paper's by default.
+struct two_regime_parameters {
+    double A1 = 0.74, mu = 0.40, sigma = 0.34, A2 = 20.3, B2 = -4.67, theta_deg = -41.6, u_break = 0.9;
+    bool normalised = false;
+    template <class Real>
+    crushprob::two_regime_force<Real> make() const {
+        const crushprob::two_regime_force<Real> f{Real(A1), Real(mu),        Real(sigma),  Real(A2),
+                                                  Real(B2), Real(theta_deg), Real(u_break)};
+        return normalised ? f.normalised() : f;
+    }
+};
+
+/// A scene of Eq. 11 with the size-scaled Weibull (shape m, σ0, R_ref = 1.5 mm)
+/// over uniform radii in [1, 2] mm.
+struct eq13_case {
+    std::string name;
+    two_regime_parameters force;
+    double shape = 3, sigma0 = 40e6;
+    template <class Real>
+    auto make() const {
+        return crushprob::make_scene(force.make<Real>(),
+                                     crushprob::weibull_characteristic_stress_strength<Real>(Real(shape), Real(sigma0),
+                                                                                             Real(1.5e-3)),
+                                     crushprob::uniform_radius<Real>(Real(1e-3), Real(2e-3)));
+    }
+};
+
+std::vector<eq13_case> cases() {
+    std::vector<eq13_case> out;
+    out.push_back({"paper", {}, 3, 40e6});
+    two_regime_parameters normalised;
+    normalised.normalised = true;
+    out.push_back({"normalised", normalised, 3, 40e6});
+    two_regime_parameters exponential_only;
+    exponential_only.A1 = 0;
+    out.push_back({"no Gaussian regime", exponential_only, 3, 40e6});
+    // θ = +30°: u = f cos θ + I/2 starts above u_break = 0.3 for I > 0.6, where
+    // the break lies below f = 0 and every force is in the exponential regime.
+    two_regime_parameters rising;
+    rising.theta_deg = 30;
+    rising.u_break = 0.3;
+    out.push_back({"break below f = 0 for I > 0.6", rising, 3, 40e6});
+    out.push_back({"non-integer shape 2.5", {}, 2.5, 40e6});
+    out.push_back({"steep shape 12", {}, 12, 40e6});
+    out.push_back({"weak grains, sigma0 = 4 MPa", {}, 3, 4e6});
+    return out;
+}
+
+const double tolerances[] = {1e-4, 1e-6, 1e-9, 1e-10, 1e-12};
+
+/// The estimate bounds the true error, and the true error meets the tolerance
+/// (or the rounding floor of the estimate where that is larger).
+template <class Scene>
+void expect_honest(const Scene& scene, const reference_real& log_reference, double f, const std::string& what) {
+    for (double tol : tolerances) {
+        const auto r = crush_probability(scene, f, options(tol));
+        const double truth = true_error(r, log_reference);
+        EXPECT_LE(truth, r.rel_error) << what << ", F = " << f << ", tol = " << tol << ", ln P = " << r.log_value;
+        EXPECT_LE(truth, std::max(tol, r.rel_error)) << what << ", F = " << f << ", tol = " << tol;
+        EXPECT_LE(r.rel_error, std::max(tol, 65 * epsilon * (1 + std::abs(r.log_value))))
+            << what << ", F = " << f << ", tol = " << tol << ": the estimate exceeds the tolerance";
+    }
+}
+
+}  // namespace
+
+TEST(SharedTailNest, InnerExpIsWithinTwoUlpsOfFiftyDigits) {
+    double worst = 0;
+    for (int k = 0; k <= 20000; ++k) {
+        const double x = -700 + 1400.0 * k / 20000 + 1e-7 * (k % 13);
+        const reference_real exact = exp(reference_real(x));
+        const double got = crushprob::detail::inner_exp(x);
+        worst = std::max(worst, static_cast<double>(abs((reference_real(got) - exact) / exact)));
+    }
+    EXPECT_LT(worst, 2 * epsilon);
+    EXPECT_EQ(crushprob::detail::inner_exp(-800.0), std::exp(-800.0));
+    EXPECT_EQ(crushprob::detail::inner_exp(0.0), 1.0);
+}
+
+TEST(SharedTailNest, WeibullCdfOfTheHazardIsWithinTwoUlpsOfFiftyDigits) {
+    double worst = 0;
+    for (int k = 0; k <= 20000; ++k) {
+        const double h = std::exp(-42 + 46.0 * k / 20000);  // 6e-19 … 55, across both forms and the cut at 1/2
+        const reference_real exact = -expm1(-reference_real(h));
+        const double got = crushprob::detail::weibull_cdf_of_hazard(h);
+        worst = std::max(worst, static_cast<double>(abs((reference_real(got) - exact) / exact)));
+    }
+    EXPECT_LT(worst, 2 * epsilon);
+    EXPECT_EQ(crushprob::detail::weibull_cdf_of_hazard(0.0), 0.0);
+    EXPECT_EQ(crushprob::detail::weibull_cdf_of_hazard(100.0), 1.0);
+}
+
+TEST(SharedTailNest, StrengthIntegralAtOneRadiusMatchesTheAdaptivePathInFiftyDigits) {
+    // The shared nodes' integral ∫ g(x | I) H(x F̄ | R) dx at single radius indices,
+    // against the adaptive by-parts integral of the same models in 50 digits.
+    using namespace crushprob::detail;
+    const auto force = two_regime_parameters{}.make<double>();
+    const auto force50 = two_regime_parameters{}.make<reference_real>();
+    const crushprob::weibull_characteristic_stress_strength<double> strength(3, 40e6, 1.5e-3);
+    const crushprob::weibull_characteristic_stress_strength<reference_real> strength50(3, 40e6, reference_real("1.5e-3"));
+    const auto& terms = force.terms();
+    const double beta = -terms.B2 * terms.cos_theta;
+    for (double f : {3.0, 30.0, 300.0}) {
+        for (double index : {0.0, 0.3, 1.0}) {
+            const double radius = 1e-3 + index * 1e-3;
+            const weibull_cdf_in_force<double> cdf(f, strength.scale(radius), 3.0);
+            const double tolerance = 2.5e-11;
+            const double x_tail = force.break_point(index);
+            const double end = shared_tail_end(beta, x_tail, cdf, 3.0, tolerance / 256, 700 / beta);
+            shared_tail_nodes<double, 31> tail(beta, 8 / beta, end);
+            (void)calibrate(tail, x_tail, cdf, tolerance / 8);
+            const auto fast = shared_tail_strength_integral<31>(terms, tail, index * terms.sin_theta, 0.0, cdf, 3.0, tolerance);
+            ASSERT_TRUE(fast.converged) << "F = " << f << ", I = " << index;
+
+            const reference_real index50(index);
+            const force_at<crushprob::two_regime_force<reference_real>, reference_real> g(force50, index50);
+            const strength_at<crushprob::weibull_characteristic_stress_strength<reference_real>, reference_real> h(
+                strength50, reference_real(reference_real("1e-3") + index50 * reference_real("1e-3")));
+            const auto exact = strength_integral(g, h, reference_real(f), reference_real("1e-30"));
+            const double truth = static_cast<double>(abs(reference_real(fast.value) / exp(exact.log_value) - 1));
+            EXPECT_LE(truth, fast.error / fast.value) << "F = " << f << ", I = " << index;
+            EXPECT_LE(fast.error / fast.value, tolerance) << "F = " << f << ", I = " << index;
+            EXPECT_LT(truth, 1e-13) << "F = " << f << ", I = " << index;
+        }
+    }
+}
+
+TEST(SharedTailNest, ErrorEstimateBoundsTheTrueErrorAgainstFiftyDigits) {
+    for (const auto& c : cases()) {
+        const auto scene = c.make<double>();
+        const auto scene50 = c.make<reference_real>();
+        for (double f : {2.0, 40.0, 400.0}) {
+            const auto ref = crush_probability(scene50, reference_real(f), options(reference_real("1e-18")));
+            expect_honest(scene, ref.log_value, f, c.name);
+        }
+    }
+}
+
+TEST(SharedTailNest, SizeIndependentWeibullStrengthRunsThePathHonestly) {
+    // Eq. 12's composition: Eq. 11 conditional on size, one Weibull strength for every size.
+    auto make = [](auto zero) {
+        using Real = decltype(zero);
+        return crushprob::make_scene(two_regime_parameters{}.make<Real>(), crushprob::weibull_strength<Real>(Real(3), Real(300)),
+                                     crushprob::uniform_radius<Real>(Real(1e-3), Real(2e-3)));
+    };
+    for (double f : {5.0, 50.0, 500.0}) {
+        const auto ref = crush_probability(make(reference_real(0)), reference_real(f), options(reference_real("1e-18")));
+        expect_honest(make(0.0), ref.log_value, f, "weibull_strength");
+    }
+}
+
+TEST(SharedTailNest, TinyMeanForcesFallBackToTheAdaptivePathAndStayHonest) {
+    // F̄ = 1e-100 N: H ≈ (xF̄/λ)³ is near 1e-306 and the values leave the range the
+    // shared nodes accept; P is then the adaptive path's, in log space.
+    const auto c = cases().front();
+    for (double f : {1e-100, 1e-30}) {
+        const auto ref = crush_probability(c.make<reference_real>(), reference_real(f), options(reference_real("1e-18")));
+        for (double tol : {1e-6, 1e-10}) {
+            const auto r = crush_probability(c.make<double>(), f, options(tol));
+            ASSERT_TRUE(std::isfinite(r.log_value)) << f;
+            EXPECT_LE(true_error(r, ref.log_value), r.rel_error) << "F = " << f << ", tol = " << tol;
+        }
+    }
+}
+
+TEST(SharedTailNest, FiftyDigitInstantiationRunsThePathAtDoubleTolerances) {
+    // cpp_bin_float_50 at 1e-12 takes the shared path (at or above its floor of 1e-13);
+    // the reference at 1e-18 does not.
+    const auto c = cases().front();
+    const auto scene50 = c.make<reference_real>();
+    for (double f : {20.0, 200.0}) {
+        const auto ref = crush_probability(scene50, reference_real(f), options(reference_real("1e-18")));
+        const auto r = crush_probability(scene50, reference_real(f), options(reference_real("1e-12")));
+        const reference_real truth = abs(r.log_value - ref.log_value);
+        EXPECT_LE(static_cast<double>(truth), static_cast<double>(r.rel_error)) << f;
+        EXPECT_LE(static_cast<double>(r.rel_error), 1e-12) << f;
+    }
+}
+
+TEST(SharedTailNest, CostsFewerEvaluationsThanTheAdaptiveNestAndAllocatesNothing) {
+    const auto scene = cases().front().make<double>();
+    for (double tol : {1e-4, 1e-10}) (void)crush_probability(scene, 50.0, options(tol));  // node tables built once
+    const double tolerances_here[] = {1e-4, 1e-6, 1e-10, 1e-12};
+    const double forces[] = {5.0, 30.0, 80.0, 300.0};
+    std::size_t evaluations[4][4] = {};
+    const long before = allocations.load();
+    for (int t = 0; t < 4; ++t)
+        for (int k = 0; k < 4; ++k)
+            evaluations[t][k] = crush_probability(scene, forces[k], options(tolerances_here[t])).evaluations;
+    EXPECT_EQ(allocations.load() - before, 0);
+    // The adaptive nest spent 3300 evaluations per point at 1e-10.
+    for (int k = 0; k < 4; ++k) EXPECT_LT(evaluations[2][k], 3000u) << forces[k];
+}
