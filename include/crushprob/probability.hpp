@@ -1041,9 +1041,15 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
     const Real inner_tolerance = tolerance / 4;
     const Real beta = -terms.B2 * terms.cos_theta;
     const Real shape = sc.strength.shape();
-    // The shared nodes end where the remainder bound is 1/256 of the tolerance at
-    // either end of the size range, and are bisected until their estimate is a
-    // quarter of it there (both are checked again at every index).
+    // The shared nodes end where the remainder's error is a millionth of the
+    // tolerance (a ten-thousandth at the loosest, where the longer range costs a
+    // third more nodes), or 8ε, at either end of the size range (checked again at
+    // every index): extending them costs a wider last panel, rarely more nodes,
+    // and the truncation would otherwise be most of the true error (measured on
+    // the paper's scene: 1.7e-13 at 1e-9 with 1/256 of it, 4.5e-16 now). They are
+    // bisected until their estimate is an eighth of the tolerance at I = 0, 1/2, 1.
+    const Real share = std::max(Real(inner_tolerance / (inner_tolerance >= Real(1e-5) ? 10000 : 1000000)),
+                                Real(8 * boost::math::tools::epsilon<Real>()));
     Real end = 0;
     auto cdf_at = [&](const Real& index) {
         return weibull_cdf_in_force<Real>(mean_force, weibull_scale_at(sc.strength, size.radius(index)), shape);
@@ -1053,7 +1059,7 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
         return b > 0 ? b : Real(0);
     };
     for (const Real& index : {Real(0), Real(1)})
-        end = std::max(end, shared_tail_end(beta, tail_start(index), cdf_at(index), shape, Real(inner_tolerance / 256),
+        end = std::max(end, shared_tail_end(beta, tail_start(index), cdf_at(index), shape, share,
                                             Real(700 / beta)));
     shared_tail_nodes<Real, N> tail(beta, Real(Real(N == 15 ? 4 : 8) / beta), end);
     for (const Real& index : {Real(0), Real(0.5), Real(1)})
@@ -1179,14 +1185,19 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             cuts.sort_unique();
             if constexpr (shares_tail_nodes<Force, Strength>) {
                 if (tolerance >= shared_tail_tolerance_floor<Real>()) {
-                    // The orders with_kronrod_order gives the inner share; outside, 21
-                    // points where it gives 31: the size integrand is smooth in I, and its
-                    // 10-point Gauss estimate meets the tolerance on one panel.
-                    const bool done = tolerance / 4 >= Real(1e-7)
-                                          ? shared_tail_probability<15, 15, 15>(sc, size, cuts, mean_force, tolerance, result,
-                                                                            evaluations)
-                                          : shared_tail_probability<31, 31, 21>(sc, size, cuts, mean_force, tolerance, result,
-                                                                            evaluations);
+                    // The orders with_kronrod_order gives the inner share for the shared
+                    // nodes; outside, 21 points where it gives 31 (the size integrand is
+                    // smooth in I: its 10-point Gauss estimate meets the tolerance on one
+                    // panel); below the break 21 points from an inner share of 1e-5 (the
+                    // 15-point panels would split there). Measured on the paper's scene.
+                    const Real inner = tolerance / 4;
+                    const bool done =
+                        inner >= Real(1e-5)   ? shared_tail_probability<15, 15, 15>(sc, size, cuts, mean_force, tolerance,
+                                                                                   result, evaluations)
+                        : inner >= Real(1e-7) ? shared_tail_probability<21, 15, 15>(sc, size, cuts, mean_force, tolerance,
+                                                                                   result, evaluations)
+                                              : shared_tail_probability<31, 31, 21>(sc, size, cuts, mean_force, tolerance,
+                                                                                   result, evaluations);
                     if (done) return result;
                 }
             }
