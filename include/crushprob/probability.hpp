@@ -17,7 +17,7 @@
 #include <crushprob/core/incomplete_gamma_sum.hpp>
 #include <crushprob/core/quadrature.hpp>
 #include <crushprob/core/result.hpp>
-#include <crushprob/core/shared_tail_nest.hpp>
+#include <crushprob/shared_tail_nest.hpp>
 #include <crushprob/core/special_functions.hpp>
 #include <crushprob/force/callable.hpp>
 #include <crushprob/force/exponential_tail.hpp>
@@ -997,7 +997,7 @@ log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cu
 }
 
 /// Scenes whose strength integrals, nested in the size integral, share their
-/// nodes above the force's regime break (core/shared_tail_nest.hpp): Eq. 11's
+/// nodes above the force's regime break (shared_tail_nest.hpp): Eq. 11's
 /// force with a Weibull strength, per size or not.
 template <class Force, class Strength>
 constexpr bool shares_tail_nodes =
@@ -1063,7 +1063,7 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
                                             Real(700 / beta)));
     shared_tail_nodes<Real, N> tail(beta, Real(Real(N == 15 ? 4 : 8) / beta), end);
     for (const Real& index : {Real(0), Real(0.5), Real(1)})
-        evaluations += calibrate(tail, tail_start(index), cdf_at(index), Real(inner_tolerance / 8));
+        evaluations += calibrate_shared_tail(tail, tail_start(index), cdf_at(index), Real(inner_tolerance / 8));
     bool within_domain = true, in_range = true;
     Real worst_inner_error = 0, worst_inner_rounding = 0;
     force_at<Force, Real> g(sc.force, Real(0));

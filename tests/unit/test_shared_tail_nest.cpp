@@ -1,5 +1,5 @@
 // The size-nested path of Eq. 13 with Eq. 11's force and a Weibull strength
-// (core/shared_tail_nest.hpp, detail::shared_tail_probability): the strength
+// (shared_tail_nest.hpp, detail::shared_tail_probability): the strength
 // integrals at the size nodes share their nodes above the regime break. Its
 // inlined exp and Weibull cdf are checked against 50 digits; its strength
 // integral at one radius and its P(F̄) against the adaptive path run in
@@ -9,7 +9,7 @@
 // shape, a normalised force, a strength independent of size); and it must not
 // allocate.
 
-#include <crushprob/core/shared_tail_nest.hpp>
+#include <crushprob/shared_tail_nest.hpp>
 #include <crushprob/force/two_regime.hpp>
 #include <crushprob/probability.hpp>
 #include <crushprob/size/uniform_radius.hpp>
@@ -169,7 +169,7 @@ TEST(SharedTailNest, StrengthIntegralAtOneRadiusMatchesTheAdaptivePathInFiftyDig
             const double x_tail = force.break_point(index);
             const double end = shared_tail_end(beta, x_tail, cdf, 3.0, tolerance / 256, 700 / beta);
             shared_tail_nodes<double, 31> tail(beta, 8 / beta, end);
-            (void)calibrate(tail, x_tail, cdf, tolerance / 8);
+            (void)calibrate_shared_tail(tail, x_tail, cdf, tolerance / 8);
             const auto fast = shared_tail_strength_integral<31>(terms, tail, index * terms.sin_theta, 0.0, cdf, 3.0, tolerance);
             ASSERT_TRUE(fast.converged) << "F = " << f << ", I = " << index;
 

@@ -1,5 +1,5 @@
-#ifndef CRUSHPROB_CORE_SHARED_TAIL_NEST_HPP
-#define CRUSHPROB_CORE_SHARED_TAIL_NEST_HPP
+#ifndef CRUSHPROB_SHARED_TAIL_NEST_HPP
+#define CRUSHPROB_SHARED_TAIL_NEST_HPP
 
 /// \file
 /// Eq. 13 for Eq. 11's force with a Weibull strength: the strength integral at
@@ -39,10 +39,11 @@ namespace detail {
 /// e^x for the inner loops: for double an inlined reduction x = (8k + j) ln 2/8 + r,
 /// |r| ≤ ln 2/16, e^x = 2^k 2^{j/8} e^r with e^r by its Taylor series to r^8/8!
 /// (the first omitted term under 2e-18 of it), evaluated in independent halves
-/// (the node loops are bound by the latency of such chains): about half the
-/// instructions of the C library's exp and no call; under 2 ulp (checked against
-/// 50 digits in tests/unit/test_shared_tail_nest.cpp). Outside |x| ≤ 700 the C
-/// library's. Other types take std::exp.
+/// (the node loops are bound by the latency of such chains), inlined: 1.5× less
+/// time per Eq. 13 point than a 13-step Horner chain, which itself beat the call
+/// of the C library's exp; under 2 ulp (checked against 50 digits in
+/// tests/unit/test_shared_tail_nest.cpp). Outside |x| ≤ 700 the C library's.
+/// Other types take std::exp.
 template <class Real>
 Real inner_exp(const Real& x) {
     using std::exp;
@@ -152,7 +153,7 @@ private:
 /// first panel `first` wide, each next 4 times wider, the last cut at `end`),
 /// with the Kronrod and embedded Gauss weights multiplied by the half width and
 /// by e^{−βt}: the exponential regime up to its constant factor. Panels are
-/// bisected by `calibrate` where the integrand at some radius wants it.
+/// bisected by `calibrate_shared_tail` where the integrand at some radius wants it.
 template <class Real, unsigned N, std::size_t Capacity = 12>
 struct shared_tail_nodes {
     std::array<Real, N * Capacity> t{}, kronrod{}, gauss{};
@@ -218,7 +219,7 @@ std::pair<Real, Real> shared_tail_panel(const shared_tail_nodes<Real, N, Capacit
 /// `tolerance` of their value for the cdf at one radius (or the set is full).
 /// Returns the evaluations spent.
 template <class Real, unsigned N, std::size_t Capacity, class Cdf>
-std::size_t calibrate(shared_tail_nodes<Real, N, Capacity>& tail, const Real& x_tail, const Cdf& cdf,
+std::size_t calibrate_shared_tail(shared_tail_nodes<Real, N, Capacity>& tail, const Real& x_tail, const Cdf& cdf,
                       const Real& tolerance) {
     std::array<Real, Capacity> value{}, error{};
     auto evaluate = [&](std::size_t p) {
@@ -302,8 +303,8 @@ struct shared_tail_integral {
 };
 
 /// ∫_0^∞ g(x | I) H(x) dx for Eq. 11's g at the radius index whose offset of u
-/// is u0 = I sin θ, divided by the conditional mass e^{log_norm} (0 for the
-/// model as printed), with the shared nodes above the break.
+/// is u0 = I sin θ, divided by the conditional mass e^{log_norm} (log_norm = 0
+/// for the model as printed), with the shared nodes above the break.
 template <unsigned NBelow, class Real, unsigned N, std::size_t Capacity, class Cdf>
 shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<Real>& terms,
                                                          const shared_tail_nodes<Real, N, Capacity>& tail,
@@ -340,7 +341,7 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
         panel_set<Real, NBelow, 16> below;
         below.add(f, Real(0), x_break);
         // Refining below the break cannot help where the part above misses already.
-        if (!(error > tolerance * tail_value / 2)) below.refine(f, tolerance, tail_value, error);
+        if (!(error > tolerance * (tail_value + below.value()) / 2)) below.refine(f, tolerance, tail_value, error);
         out.evaluations += below.evaluations();
         sum += below.value();
         error += below.error();
