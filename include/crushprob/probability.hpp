@@ -1015,6 +1015,16 @@ Real weibull_scale_at(const weibull_strength<Real>& strength, const Real&) {
     return strength.scale();
 }
 
+/// Above this Weibull shape the shared-node path is not taken: the cdf is then
+/// nearly a step, at x = λ(R)/F̄, which moves with the radius, and where it falls
+/// inside a wide shared panel both Kronrod and Gauss rules can miss it alike
+/// (seen at shape 38: an error 1.15 times its estimate at 1e-6, against random
+/// scenes; the adaptive nest, which refines each radius on its own, held there).
+template <class Real>
+Real shared_tail_shape_ceiling() {
+    return Real(10);
+}
+
 /// Below this requested tolerance the shared-node path is not taken: the
 /// 50-digit references of the tests and benchmarks (1e-14 and tighter) stay
 /// those of the adaptive nested path, an algorithm independent of it.
@@ -1184,7 +1194,8 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             // shared so that the inner errors, compounded, stay within it.
             cuts.sort_unique();
             if constexpr (shares_tail_nodes<Force, Strength>) {
-                if (tolerance >= shared_tail_tolerance_floor<Real>()) {
+                if (tolerance >= shared_tail_tolerance_floor<Real>() &&
+                    sc.strength.shape() <= shared_tail_shape_ceiling<Real>()) {
                     // The orders with_kronrod_order gives the inner share for the shared
                     // nodes; outside, 21 points where it gives 31 (the size integrand is
                     // smooth in I: its 10-point Gauss estimate meets the tolerance on one

@@ -6,8 +6,8 @@
 // cpp_bin_float_50 (below the shared path's tolerance floor, so an independent
 // algorithm), including scenes that reach its special cases (no Gaussian
 // regime, the break below f = 0 for part of the radii, a non-integer and a steep
-// shape, a normalised force, a strength independent of size); and it must not
-// allocate.
+// shape, a shape above its ceiling, which the adaptive nest takes, a normalised
+// force, a strength independent of size); and it must not allocate.
 
 #include <crushprob/shared_tail_nest.hpp>
 #include <crushprob/force/two_regime.hpp>
@@ -102,7 +102,8 @@ std::vector<eq13_case> cases() {
     rising.u_break = 0.3;
     out.push_back({"break below f = 0 for I > 0.6", rising, 3, 40e6});
     out.push_back({"non-integer shape 2.5", {}, 2.5, 40e6});
-    out.push_back({"steep shape 12", {}, 12, 40e6});
+    out.push_back({"steep shape 9", {}, 9, 40e6});
+    out.push_back({"shape 12, above the shared path's ceiling: the adaptive nest", {}, 12, 40e6});
     out.push_back({"weak grains, sigma0 = 4 MPa", {}, 3, 4e6});
     return out;
 }
