@@ -40,8 +40,8 @@ namespace detail {
 /// |r| ≤ ln 2/16, e^x = 2^k 2^{j/8} e^r with e^r by its Taylor series to r^8/8!
 /// (the first omitted term under 2e-18 of it), evaluated in independent halves
 /// (the node loops are bound by the latency of such chains), inlined: 1.5× less
-/// time per Eq. 13 point than a 13-step Horner chain, which itself beat the call
-/// of the C library's exp; under 2 ulp (checked against 50 digits in
+/// time per Eq. 13 point than a 13-step Horner chain, which itself ran a third
+/// fewer instructions than calls of the C library's exp; under 2 ulp (checked against 50 digits in
 /// tests/unit/test_shared_tail_nest.cpp). Outside |x| ≤ 700 the C library's.
 /// Other types take std::exp.
 template <class Real>
