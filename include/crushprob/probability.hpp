@@ -17,6 +17,7 @@
 #include <crushprob/core/incomplete_gamma_sum.hpp>
 #include <crushprob/core/quadrature.hpp>
 #include <crushprob/core/result.hpp>
+#include <crushprob/shared_tail_nest.hpp>
 #include <crushprob/core/special_functions.hpp>
 #include <crushprob/force/callable.hpp>
 #include <crushprob/force/exponential_tail.hpp>
@@ -1073,6 +1074,144 @@ log_integral<Real> integrate_over_index(LogF&& log_f, const index_cuts<Real>& cu
     return integrate_over_index(log_f, scaled, cuts, tolerance);
 }
 
+/// Scenes whose strength integrals, nested in the size integral, share their
+/// nodes above the force's regime break (shared_tail_nest.hpp): Eq. 11's
+/// force with a Weibull strength, per size or not.
+template <class Force, class Strength>
+constexpr bool shares_tail_nodes =
+    std::is_same_v<Force, two_regime_force<typename Force::real_type>> &&
+    (std::is_same_v<Strength, weibull_characteristic_stress_strength<typename Force::real_type>> ||
+     std::is_same_v<Strength, weibull_strength<typename Force::real_type>>);
+
+/// The Weibull scale of Φ [N] at a radius.
+template <class Real>
+Real weibull_scale_at(const weibull_characteristic_stress_strength<Real>& strength, const Real& radius) {
+    return strength.scale(radius);
+}
+template <class Real>
+Real weibull_scale_at(const weibull_strength<Real>& strength, const Real&) {
+    return strength.scale();
+}
+
+/// Above this Weibull shape the shared-node path is not taken: the cdf is then
+/// nearly a step, at x = λ(R)/F̄, which moves with the radius, and where it falls
+/// inside a wide shared panel both Kronrod and Gauss rules can miss it alike
+/// (seen at shape 38: an error 1.15 times its estimate at 1e-6, against random
+/// scenes; the adaptive nest, which refines each radius on its own, held there).
+template <class Real>
+Real shared_tail_shape_ceiling() {
+    return Real(10);
+}
+
+/// Below this requested tolerance the shared-node path is not taken: the
+/// 50-digit references of the tests and benchmarks (1e-14 and tighter) stay
+/// those of the adaptive nested path, an algorithm independent of it.
+template <class Real>
+Real shared_tail_tolerance_floor() {
+    return Real(1e-13);
+}
+
+/// Eq. 13 with Eq. 11's force and a Weibull strength: the size integral over
+/// strength integrals whose nodes above the break are formed once
+/// (shared_tail_nodes) and evaluated at every radius index by one Weibull cdf
+/// each. A radius index whose estimate misses its share of the tolerance is
+/// integrated by the adaptive path instead, so the estimate stays that of
+/// converged integrals. Returns false, with `result` untouched and the
+/// evaluations spent added to `evaluations`, where a value leaves the range of
+/// normal numbers: the log-space nest then takes the point.
+template <unsigned NBelow, unsigned N, unsigned NOuter, class Force, class Strength, class Size, class Real>
+bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_at<Size, Real>& size,
+                             const index_cuts<Real>& cuts, const Real& mean_force, const Real& tolerance,
+                             probability_result<Real>& result, std::size_t& evaluations) {
+    using std::abs;
+    using std::log;
+    const auto& terms = sc.force.terms();
+    const Real inner_tolerance = tolerance / 4;
+    const Real beta = -terms.B2 * terms.cos_theta;
+    const Real shape = sc.strength.shape();
+    // The shared nodes end where the remainder's error is a millionth of the
+    // tolerance (a ten-thousandth at the loosest, where the longer range costs a
+    // third more nodes), or 8ε, at either end of the size range (checked again at
+    // every index): extending them costs a wider last panel, rarely more nodes,
+    // and the truncation would otherwise be most of the true error (measured on
+    // the paper's scene: 1.7e-13 at 1e-9 with 1/256 of it, 4.5e-16 now). They are
+    // bisected until their estimate is an eighth of the tolerance at I = 0, 1/2, 1.
+    const Real share = std::max(Real(inner_tolerance / (inner_tolerance >= Real(1e-5) ? 10000 : 1000000)),
+                                Real(8 * boost::math::tools::epsilon<Real>()));
+    Real end = 0;
+    auto cdf_at = [&](const Real& index) {
+        return weibull_cdf_in_force<Real>(mean_force, weibull_scale_at(sc.strength, size.radius(index)), shape);
+    };
+    auto tail_start = [&](const Real& index) {
+        const Real b = sc.force.break_point(index);
+        return b > 0 ? b : Real(0);
+    };
+    for (const Real& index : {Real(0), Real(1)})
+        end = std::max(end, shared_tail_end(beta, tail_start(index), cdf_at(index), shape, share,
+                                            Real(700 / beta)));
+    shared_tail_nodes<Real, N> tail(beta, Real(Real(N == 15 ? 4 : 8) / beta), end);
+    for (const Real& index : {Real(0), Real(0.5), Real(1)})
+        evaluations += calibrate_shared_tail(tail, tail_start(index), cdf_at(index), Real(inner_tolerance / 8));
+    bool within_domain = true, in_range = true;
+    Real worst_inner_error = 0, worst_inner_rounding = 0;
+    force_at<Force, Real> g(sc.force, Real(0));
+    // k(I) times the strength integral at I, itself: every value the path accepts
+    // is a normal number, so the size integral needs no scale (and no end values
+    // to find one).
+    auto integrand = [&](const Real& index) -> Real {
+        const Real density = size.pdf(index);
+        if (!(density > 0)) return Real(0);
+        const Real radius = size.radius(index);
+        const Real u0 = index * terms.sin_theta;
+        const Real log_norm = sc.force.is_normalised() ? terms.log_survival(u0) : Real(0);
+        const weibull_cdf_in_force<Real> cdf(mean_force, weibull_scale_at(sc.strength, radius), shape);
+        const auto fast = shared_tail_strength_integral<NBelow>(terms, tail, u0, log_norm, cdf, shape, inner_tolerance);
+        evaluations += fast.evaluations;
+        if (fast.converged) {
+            worst_inner_error = std::max(worst_inner_error, Real(fast.error / fast.value));
+            return density * fast.value;
+        }
+        g.rebind(index);
+        const strength_at<Strength, Real> h(sc.strength, radius);
+        const auto adaptive = strength_integral(g, h, mean_force, inner_tolerance);
+        evaluations += adaptive.evaluations;
+        within_domain = within_domain && adaptive.within_domain;
+        worst_inner_error = std::max(worst_inner_error, adaptive.rel_error);
+        worst_inner_rounding = std::max(worst_inner_rounding, adaptive.rounding);
+        if (!(adaptive.value >= safe_log_threshold<Real>())) in_range = false;  // only the log-space nest holds it
+        return density * adaptive.value;
+    };
+    panel_set<Real, NOuter> panels;
+    Real a = 0;
+    for (std::size_t k = 0; k <= cuts.count; ++k) {
+        const Real b = k < cuts.count ? cuts.at[k] : Real(1);
+        panels.add(integrand, a, b);
+        a = b;
+    }
+    panels.refine(integrand, Real(tolerance / 2));
+    const Real sum = panels.value();
+    if (!in_range || !(sum >= safe_log_threshold<Real>()) || !(boost::math::isfinite)(sum)) return false;
+    // Rounding: ln g is summed from ln A2 + B2 u (or ln of the Gaussian's weight
+    // and z²/2) and e^{−βt} from βt, over the nodes that carry the integral.
+    const Real z_low = (terms.sin_theta < 0 ? terms.sin_theta : Real(0)) - terms.mu;
+    const Real z_high = terms.u_break - terms.mu;
+    const Real z = std::max(abs(z_low), abs(z_high)) / terms.sigma;
+    auto size_of = [](const Real& v) { return (boost::math::isfinite)(v) ? Real(abs(v)) : Real(0); };
+    const Real norm = sc.force.is_normalised()
+                          ? std::max(size_of(terms.log_survival(Real(0))), size_of(terms.log_survival(terms.sin_theta)))
+                          : Real(0);
+    const Real magnitude = norm + std::max(size_of(terms.log_a2) +
+                                               abs(terms.B2) * (abs(terms.u_break) + abs(terms.sin_theta)) +
+                                               beta * tail.end / 4,
+                                           Real(size_of(terms.log_gauss) + z * z / 2));
+    worst_inner_rounding = std::max(worst_inner_rounding, integrand_rounding(magnitude, Real(0)));
+    result.evaluations = evaluations;
+    result.within_domain = within_domain;
+    finish(result, sum, Real(log(sum)), Real(panels.error() / sum + worst_inner_error),
+           Real(integrand_rounding(Real(0), Real(0)) + worst_inner_rounding));
+    return true;
+}
+
 /// P(F̄) of any scene: the integrals its models leave, each with the Kronrod
 /// order its own share of the tolerance wants.
 template <class Force, class Strength, class Size, class Real>
@@ -1132,6 +1271,25 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             // Eq. 13: strength integral inside the size integral; the tolerance is
             // shared so that the inner errors, compounded, stay within it.
             cuts.sort_unique();
+            if constexpr (shares_tail_nodes<Force, Strength>) {
+                if (tolerance >= shared_tail_tolerance_floor<Real>() &&
+                    sc.strength.shape() <= shared_tail_shape_ceiling<Real>()) {
+                    // The orders with_kronrod_order gives the inner share for the shared
+                    // nodes; outside, 21 points where it gives 31 (the size integrand is
+                    // smooth in I: its 10-point Gauss estimate meets the tolerance on one
+                    // panel); below the break 21 points from an inner share of 1e-5 (the
+                    // 15-point panels would split there). Measured on the paper's scene.
+                    const Real inner = tolerance / 4;
+                    const bool done =
+                        inner >= Real(1e-5)   ? shared_tail_probability<15, 15, 15>(sc, size, cuts, mean_force, tolerance,
+                                                                                   result, evaluations)
+                        : inner >= Real(1e-7) ? shared_tail_probability<21, 15, 15>(sc, size, cuts, mean_force, tolerance,
+                                                                                   result, evaluations)
+                                              : shared_tail_probability<31, 31, 21>(sc, size, cuts, mean_force, tolerance,
+                                                                                   result, evaluations);
+                    if (done) return result;
+                }
+            }
             const Real inner_tolerance = tolerance / 4;
             Real worst_inner_error = 0, worst_inner_rounding = 0;
             auto log_integrand = [&](const Real& index) {
