@@ -1401,9 +1401,7 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
             strength.upper() > strength.lower() && lower_end.t >= Real(0.5) &&
             lower_end.t * (Real(strength.upper() / strength.lower()) - 1) >= negligible_exponent;
         Real e_hi = 0;
-        if (upper_end_negligible) {
-            result.evaluations = 1;
-        } else {
+        if (!upper_end_negligible) {
             const detail::erfc_of_root<Real> upper_end(force.beta(), strength.upper(), mean_force);
             e_hi = upper_end.value();
         }
@@ -1412,6 +1410,7 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
                                sqrt(Real(mean_force / force.beta())) / force.beta() * (e_lo - e_hi);
             if ((boost::math::isfinite)(value) && value >= detail::safe_log_threshold<Real>()) {
                 // P itself, not e^{ln P}: the round trip would cost ε|ln P| relative.
+                if (upper_end_negligible) result.evaluations = 1;
                 const Real log_p = log(value);
                 detail::finish(result, value, log_p, detail::closed_form_error(log_p));
                 return result;

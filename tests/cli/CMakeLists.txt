@@ -9,9 +9,11 @@ add_test(NAME cli_curve_fig6_eq7 COMMAND ${cli} curve ${scenes}/fig6_eq7.json --
 set_tests_properties(cli_curve_fig6_eq7 PROPERTIES PASS_REGULAR_EXPRESSION
   "^F_mean,P,log10_P,abs_error,evaluations,valid\n20,3\\.639100665489[0-9]*e-25,-24\\.439005930711[0-9]*,[^\n]*,true\n40,1\\.998057817283[0-9]*e-09,[^\n]*,true\n80,0\\.000596643247211[0-9]*,")
 
+# One evaluation at 40 N (erfc(√t_hi) provably negligible: t_hi − t_lo = 45 > 53 ln 2 + 4),
+# two at 300 N.
 add_test(NAME cli_curve_fig6_eq8_flags_outside_domain COMMAND ${cli} curve ${scenes}/fig6_eq8.json --fbar 40,300)
 set_tests_properties(cli_curve_fig6_eq8_flags_outside_domain PROPERTIES PASS_REGULAR_EXPRESSION
-  "\n40,5\\.944086166546[0-9]*e-07,[^\n]*,2,true\n300,1\\.83[0-9]*,[^\n]*,false\n")
+  "\n40,5\\.944086166546[0-9]*e-07,[^\n]*,1,true\n300,1\\.83[0-9]*,[^\n]*,2,false\n")
 
 add_test(NAME cli_curve_fig9_eq15 COMMAND ${cli} curve ${scenes}/fig9_eq15.json --fbar-range 20:40:2)
 set_tests_properties(cli_curve_fig9_eq15 PROPERTIES PASS_REGULAR_EXPRESSION

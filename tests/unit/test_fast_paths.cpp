@@ -19,31 +19,15 @@
 #include <crushprob/strength/power_law.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
 
+#include <crushprob_allocation_counter.hpp>
 #include <crushprob_test_support.hpp>
 
 #include <boost/math/quadrature/tanh_sinh.hpp>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
-// Every heap allocation of this test binary is counted. The replacement pair is
-// malloc/free, which g++ mistakes for a mismatch once it inlines them.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<long> allocations{0};
-}
-void* operator new(std::size_t size) {
-    ++allocations;
-    if (void* p = std::malloc(size ? size : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using crushprob_test::allocations;
 
 using crushprob_test::reference_real;
 
@@ -237,6 +221,10 @@ TEST(FastPaths, LongDoubleAndFiftyDigitsRunTheSamePaths) {
 }
 
 TEST(FastPaths, NoHeapAllocationPerPoint) {
+    // The counter counts: a direct call of operator new, which no compiler may elide.
+    const long control = allocations.load();
+    ::operator delete(::operator new(16));
+    ASSERT_EQ(allocations.load() - control, 1);
     auto count = [](auto&& call) {
         call();  // first use builds the node tables
         const long before = allocations.load();

@@ -16,29 +16,14 @@
 #include <crushprob/strength/weibull.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
 
+#include <crushprob_allocation_counter.hpp>
 #include <crushprob_test_support.hpp>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <string>
 #include <vector>
 
-// Every heap allocation of this test binary is counted (as in test_fast_paths).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<long> allocations{0};
-}
-void* operator new(std::size_t size) {
-    ++allocations;
-    if (void* p = std::malloc(size ? size : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using crushprob_test::allocations;
 
 using crushprob_test::reference_real;
 
