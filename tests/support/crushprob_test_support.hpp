@@ -2,7 +2,9 @@
 #define CRUSHPROB_TEST_SUPPORT_HPP
 
 // Shared helpers of the test suites: the 50-digit reference type, relative
-// differences, and assertions on the messages of rejected input.
+// differences, true errors of P, and assertions on the messages of rejected input.
+
+#include <crushprob/core/result.hpp>
 
 #include <gtest/gtest.h>
 
@@ -27,6 +29,22 @@ inline double log_difference(double value, const reference_real& reference) {
     const double ref = static_cast<double>(reference);
     const double scale = std::abs(ref) > 1 ? std::abs(ref) : 1.0;
     return std::abs(static_cast<double>(reference_real(value) - reference)) / scale;
+}
+
+/// Evaluation options that ask for `tolerance`.
+template <class Real>
+crushprob::evaluation_options<Real> options(const Real& tolerance) {
+    crushprob::evaluation_options<Real> o;
+    o.relative_tolerance = tolerance;
+    return o;
+}
+
+/// The true relative error of P: |ln P − ln P_ref| is P's relative error to first
+/// order, and stays meaningful where P underflows (below 1e-300).
+inline double true_error(const crushprob::probability_result<double>& r, const reference_real& log_reference) {
+    using std::abs;
+    const reference_real d = abs(reference_real(r.log_value) - log_reference);
+    return static_cast<double>(d < 1e-3 ? reference_real(abs(expm1(d))) : d);
 }
 
 /// Expects `action` to throw E whose message contains every fragment.

@@ -70,20 +70,8 @@ std::vector<double> grid(int points) {
     return out;
 }
 
-template <class Real>
-crushprob::evaluation_options<Real> options(const Real& tolerance) {
-    crushprob::evaluation_options<Real> o;
-    o.relative_tolerance = tolerance;
-    return o;
-}
-
-/// The true relative error of P: |ln P − ln P_ref| is P's relative error to first
-/// order, and stays meaningful where P underflows (below 1e-300 here).
-double true_error(const crushprob::probability_result<double>& r, const reference_real& log_reference) {
-    using std::abs;
-    const reference_real d = abs(reference_real(r.log_value) - log_reference);
-    return static_cast<double>(d < 1e-3 ? reference_real(abs(expm1(d))) : d);
-}
+using crushprob_test::options;
+using crushprob_test::true_error;
 
 /// Over the dense grid and every tolerance: the true error is within the requested
 /// tolerance or, where rounding of ln P alone exceeds it, within the estimate; and

@@ -31,18 +31,8 @@ namespace {
 
 constexpr double epsilon = 2.220446049250313e-16;
 
-template <class Real>
-crushprob::evaluation_options<Real> options(const Real& tolerance) {
-    crushprob::evaluation_options<Real> o;
-    o.relative_tolerance = tolerance;
-    return o;
-}
-
-double true_error(const crushprob::probability_result<double>& r, const reference_real& log_reference) {
-    using std::abs;
-    const reference_real d = abs(reference_real(r.log_value) - log_reference);
-    return static_cast<double>(d < 1e-3 ? reference_real(abs(expm1(d))) : d);
-}
+using crushprob_test::options;
+using crushprob_test::true_error;
 
 /// Eq. 11's parameters; the paper's by default.
 struct two_regime_parameters {
