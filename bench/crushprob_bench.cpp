@@ -246,7 +246,9 @@ struct settings {
     std::string references = "crushprob_bench_references.txt";
     int points = 30;
     int baseline_points = 30;
-    int slow_baseline_points = 3;
+    // Eq. 13's triple nest on the whole grid too: errors near rounding compare only
+    // over the same points (on 3 of them GSL's largest was 2.2e-16).
+    int slow_baseline_points = 30;
     int repetitions = 5;
     long curve_points = 100000;
 };
@@ -435,7 +437,9 @@ auto reference_of(Scene (*make)(), const char* tolerance) {
     return [make, tolerance](const reference_real& fbar) {
         crushprob::evaluation_options<reference_real> o;
         o.relative_tolerance = reference_real(tolerance);
-        return crush_probability(make(), fbar, o).log_value;
+        // The generic composition, not a scene's closed form (Eqs. 7, 8): the
+        // reference is then an algorithm independent of the one timed.
+        return crushprob::detail::crush_probability_generic(make(), fbar, o.relative_tolerance).log_value;
     };
 }
 

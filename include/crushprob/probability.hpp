@@ -1439,6 +1439,235 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
     return result;
 }
 
+namespace detail {
+
+/// e^v for v in the working precision: for double, the double exponential of the
+/// rounded v and one Taylor term for the rounding, v − (double)v, which ε|v|
+/// relative would otherwise cost (1e-13 at v = −600); elsewhere exp itself.
+template <class Real>
+working_precision_t<Real> exp_of_working(const working_precision_t<Real>& v) {
+    using std::exp;
+    if constexpr (std::is_same_v<Real, double> && std::is_same_v<working_precision_t<Real>, long double>) {
+        if (v > -700 && v < 700) {
+            const double rounded = static_cast<double>(v);
+            return static_cast<long double>(std::exp(rounded)) * (1 + (v - rounded));
+        }
+    }
+    return exp(v);
+}
+
+/// e^y erfc(√y) for y ≥ 0, accurate where erfc(√y) underflows. Below √y = 26, the
+/// product of erfc and exp at one argument a, √y rounded to Real, with a² formed
+/// in the working precision and split into its rounding to Real and the rest
+/// (taken by one Taylor term of the exponential), and the root's own rounding
+/// r = (y − a²)/(2a) taken back by the Taylor term (ln erfcx)'(a) r =
+/// (2a − 2/(√π erfcx(a))) r. Above it the asymptotic series
+/// (1/(a√π)) Σ (−1)^k (2k−1)!!/(2a²)^k, whose terms fall until k ≈ a², summed until
+/// a term is below ε of the sum (8 terms for double). Only a², y − a² and the
+/// series touch the working precision: long double's x87 arithmetic is slow.
+template <class Real>
+Real scaled_erfc_of_root(const working_precision_t<Real>& y) {
+    using W = working_precision_t<Real>;
+    using std::abs;
+    using std::exp;
+    using std::sqrt;
+    const Real inverse_root_pi = 1 / boost::math::constants::root_pi<Real>();
+    const Real a = sqrt(static_cast<Real>(y));
+    if (a >= 26) {
+        const W root = sqrt(y), step = 1 / (2 * y);
+        W term = 1, sum = 1;
+        for (int k = 1; k < 200; ++k) {
+            term *= -W(2 * k - 1) * step;
+            sum += term;
+            if (abs(term) < boost::math::tools::epsilon<W>() * sum) break;
+        }
+        return static_cast<Real>(sum / root) * inverse_root_pi;
+    }
+    const W square = W(a) * W(a);
+    const Real square_rounded = static_cast<Real>(square);
+    const Real square_rest = static_cast<Real>(square - W(square_rounded));
+    const Real root_rest = static_cast<Real>(y - square) / (2 * a);
+    const Real value = exp(square_rounded) * fast_erfc(a) * (1 + square_rest);
+    return value * (1 + root_rest * (2 * a - 2 * inverse_root_pi / value));
+}
+
+/// e^y Γ(ν, y) for y ≥ 0: the root form for ν = 1/2, else Boost's incomplete gamma
+/// relative to its integrand, Γ(ν, y) e^y y^{1−ν}.
+template <class Real>
+Real scaled_upper_gamma(const Real& order, const working_precision_t<Real>& y) {
+    using std::exp;
+    using std::log;
+    if (order == Real(0.5)) return boost::math::constants::root_pi<Real>() * scaled_erfc_of_root<Real>(y);
+    if (!(y > 0)) return exp(boost::math::lgamma(order));
+    const Real z = static_cast<Real>(y);
+    return exp(Real(log_upper_incomplete_gamma_ratio(order, z) + (order - 1) * log(z)));
+}
+
+/// e^y T(y) = y^ν D(y) + ν r_0 e^y Γ(ν, y), every term positive.
+template <class Real>
+Real scaled_excess_moment(const excess_moment_polynomial<Real>& moments, const working_precision_t<Real>& y) {
+    using std::pow;
+    using std::sqrt;
+    const Real& order = moments.order();
+    const Real z = static_cast<Real>(y);
+    const Real power = order == Real(0.5) ? Real(sqrt(z)) : Real(pow(z, order));
+    return power * moments.polynomial(y) + moments.gamma_weight() * scaled_upper_gamma<Real>(order, y);
+}
+
+/// Largest y at which T(y) is formed as such: e^{−y} and erfc(√y) are normal doubles there.
+constexpr int excess_moment_direct_limit = 690;
+
+/// T(y) = e^{−y} y^ν D(y) + ν r_0 Γ(ν, y) itself, for y ≤ excess_moment_direct_limit:
+/// no e^y is formed, so one exponential serves the end. For ν = 1/2, Γ(1/2, y) =
+/// √π erfc(√y), with the root a rounded to Real and its rounding r = (y − a²)/(2a)
+/// taken back by erfc(a + r) = erfc(a) − (2/√π) e^{−a²} r, whose e^{−a²} is e^{−y}
+/// to O(ra) relative.
+template <class Real>
+Real excess_moment(const excess_moment_polynomial<Real>& moments, const working_precision_t<Real>& y,
+                   const Real& polynomial) {
+    using W = working_precision_t<Real>;
+    using std::pow;
+    using std::sqrt;
+    const Real z = static_cast<Real>(y);
+    const Real decay = static_cast<Real>(exp_of_working<Real>(-y));
+    const Real& weight = moments.gamma_weight();
+    if (moments.order() == Real(0.5)) {
+        const Real a = sqrt(z);
+        const Real root_rest = a > 0 ? Real(static_cast<Real>(y - W(a) * W(a)) / (2 * a)) : Real(0);
+        return decay * (a * polynomial - 2 * weight * root_rest) +
+               weight * boost::math::constants::root_pi<Real>() * fast_erfc(a);
+    }
+    // Γ(ν, z) through its logarithm: for large ν it leaves Real (Boost would throw),
+    // and the caller then takes the scaled form.
+    using std::exp;
+    return decay * pow(z, moments.order()) * polynomial +
+           weight * exp(log_upper_incomplete_gamma(moments.order(), z));
+}
+
+/// Eq. 7 in closed form (docs/theory.md, section 2.1): Eq. 1 with an integer b and
+/// a power-law strength k Φ^{ν−1} on [Φ_lo, Φ_hi], ν > 0, give, with y = cΦ/F̄,
+///   P = (k/ν) F̄^ν e^{−d} c^{−ν−1} [T(y_lo) − T(y_hi)].
+/// False (and the result untouched) where it does not serve: b not an integer in
+/// [0, 63], ν ≤ 0, coefficients out of range, or T(y_hi) more than half of T(y_lo),
+/// where the difference would lose more than a bit; the caller integrates then.
+template <class Real>
+bool power_exponential_closed_form(const power_exponential_force<Real>& force, const power_law_strength<Real>& strength,
+                                   const Real& mean_force, probability_result<Real>& result) {
+    using std::log;
+    using std::pow;
+    using std::sqrt;
+    const Real order = strength.exponent() + 1;
+    if (!(order > 0)) return false;
+    if (order != Real(0.5)) {
+        // Other orders form their coefficients here, b multiply-adds.
+        const excess_moment_polynomial<Real> moments(force.a(), force.b(), force.c(), force.d(), order);
+        return moments.serves() && power_exponential_closed_form(moments, strength, mean_force, result);
+    }
+    return force.root_excess_moment().serves() &&
+           power_exponential_closed_form(force.root_excess_moment(), strength, mean_force, result);
+}
+
+template <class Real>
+bool power_exponential_closed_form(const excess_moment_polynomial<Real>& moments, const power_law_strength<Real>& strength,
+                                   const Real& mean_force, probability_result<Real>& result) {
+    using W = working_precision_t<Real>;
+    using std::log;
+    using std::pow;
+    using std::sqrt;
+    const Real order = strength.exponent() + 1;
+
+    const W fbar(mean_force), rate = W(moments.rate()) / fbar;
+    const W lower(strength.lower()), upper(strength.upper());
+    const W y_lo = rate * lower, y_hi = rate * upper, width = rate * (upper - lower);
+    // T(y_hi)/T(y_lo) ≤ e^{−(y_hi − y_lo)} ρ^m with ρ = Φ_hi/Φ_lo, m = max(ν + b − 1, 0):
+    // D has positive coefficients and degree b − 1, and e^y Γ(ν, y) = ∫_0^∞ (y+u)^{ν−1} e^{−u} du
+    // grows at most as ρ^{ν−1}. With ln ρ ≤ (ρ − 1)/√ρ, the upper end is not evaluated
+    // where that bound is below ε/27 (e^{−4}/2 of ε).
+    bool upper_end_negligible = false;
+    if (strength.lower() > 0) {
+        const Real ratio = strength.upper() / strength.lower();
+        const Real power = std::max(Real(order + moments.power() - 1), Real(0));
+        const Real negligible_exponent = std::numeric_limits<Real>::digits * boost::math::constants::ln_two<Real>() + 4;
+        upper_end_negligible = width >= W(negligible_exponent + power * (ratio - 1) / sqrt(ratio));
+    }
+    // P = (k/ν) F̄^ν scale e^{−shift} (bracket): T itself where both ends allow it
+    // (shift 0), else e^{y} T(y) at both ends relative to the lower (shift y_lo).
+    Real bracket = 0;
+    bool shifted = true;
+    if (y_lo <= excess_moment_direct_limit && (upper_end_negligible || y_hi <= excess_moment_direct_limit)) {
+        Real t_lo, t_hi = 0;
+        if (upper_end_negligible) {
+            t_lo = excess_moment(moments, y_lo, moments.polynomial(y_lo));
+        } else {
+            const auto polynomials = moments.template polynomial_at<2>({y_lo, y_hi});
+            t_lo = excess_moment(moments, y_lo, polynomials[0]);
+            t_hi = excess_moment(moments, y_hi, polynomials[1]);
+        }
+        if (t_lo >= boost::math::tools::min_value<Real>() && (boost::math::isfinite)(t_lo) && t_hi <= t_lo / 2) {
+            bracket = t_lo - t_hi;
+            shifted = false;
+        }
+    }
+    if (shifted) {
+        const Real at_lo = scaled_excess_moment(moments, y_lo);
+        if (!(boost::math::isfinite)(at_lo) && upper_end_negligible) {
+            // y^ν D(y) beyond Real (y = cΦ/F̄ of 1e33 at F̄ = 1e-30 N): ln P, with ln D
+            // from the polynomial in 1/y.
+            const Real z = static_cast<Real>(y_lo);
+            const Real log_power = order * log(z) + moments.log_polynomial(z);
+            const Real log_gamma = log(moments.gamma_weight()) + log(scaled_upper_gamma<Real>(order, y_lo));
+            const Real log_value = static_cast<Real>(W(log(strength.k() / order)) + W(order) * log(fbar) +
+                                                     log(moments.scale()) + W(log_sum_exp(log_power, log_gamma)) - y_lo);
+            if (!(boost::math::isfinite)(log_value)) return false;
+            result.evaluations = 1;
+            result.within_domain = true;
+            finish(result, Real(0), log_value, Real(3 * closed_form_error(log_value)));
+            return true;
+        }
+        Real at_hi = 0;
+        if (!upper_end_negligible)
+            at_hi = scaled_excess_moment(moments, y_hi) * static_cast<Real>(exp_of_working<Real>(-width));
+        if (!(at_lo > 0) || !(boost::math::isfinite)(at_lo) || !(at_hi <= at_lo / 2)) return false;
+        bracket = at_lo - at_hi;
+    }
+
+    const Real order_ratio = strength.k() / order;
+    const W fbar_power = order == Real(0.5) ? W(sqrt(mean_force)) : W(pow(fbar, W(order)));
+    const W value = W(order_ratio) * fbar_power * moments.scale() * W(bracket) *
+                    (shifted ? exp_of_working<Real>(-y_lo) : W(1));
+    Real log_value;
+    Real direct = 0;
+    if ((boost::math::isfinite)(value) && value >= W(safe_log_threshold<Real>()) &&
+        value <= W(boost::math::tools::max_value<Real>())) {
+        direct = static_cast<Real>(value);
+        log_value = log(direct);
+    } else {
+        log_value = static_cast<Real>(W(log(order_ratio)) + log(fbar_power) + log(moments.scale()) + W(log(bracket)) - (shifted ? y_lo : W(0)));
+    }
+    if (!(boost::math::isfinite)(log_value)) return false;
+    result.evaluations = upper_end_negligible ? 1 : 2;
+    result.within_domain = true;
+    // The difference may triple the ends' rounding (T(y_hi) ≤ T(y_lo)/2).
+    finish(result, direct, log_value, Real(3 * closed_form_error(log_value)));
+    return true;
+}
+
+}  // namespace detail
+
+/// Eq. 7 (Eq. 1 with a power-law strength) in closed form where the power b is an
+/// integer of at most 63 and the strength exponent above −1 (detail::power_exponential_closed_form),
+/// with no quadrature; elsewhere, and where the closed form's difference would
+/// cancel, the generic composition.
+template <class Real, class Size>
+probability_result<Real> crush_probability(const scene<power_exponential_force<Real>, power_law_strength<Real>, Size>& sc,
+                                           const Real& mean_force, const evaluation_options<Real>& options = {}) {
+    detail::require_mean_force(mean_force);
+    detail::require_tolerance(options.relative_tolerance);
+    probability_result<Real> result;
+    if (detail::power_exponential_closed_form(sc.force, sc.strength, mean_force, result)) return result;
+    return detail::crush_probability_generic(make_scene(sc.force, sc.strength), mean_force, options.relative_tolerance);
+}
+
 /// P(F̄) over a grid of mean forces.
 template <class Real>
 struct probability_curve {

@@ -73,14 +73,18 @@ std::vector<double> grid(int points) {
 using crushprob_test::options;
 using crushprob_test::true_error;
 
-/// Over the dense grid and every tolerance: the true error is within the requested
+/// Over the dense grid and every tolerance, against the 50-digit generic quadrature
+/// of the same models: the true error is within the requested
 /// tolerance or, where rounding of ln P alone exceeds it, within the estimate; and
 /// never above the estimate.
 template <class Scene, class ReferenceScene>
 void expect_honest(const Scene& scene, const ReferenceScene& reference, const std::vector<double>& fbars,
                    const char* reference_tolerance) {
     for (double f : fbars) {
-        const auto ref = crush_probability(reference, reference_real(f), options(reference_real(reference_tolerance)));
+        // The generic composition, not the scene's own closed form (Eqs. 7, 8): an
+        // independent algorithm at 50 digits.
+        const auto ref =
+            crushprob::detail::crush_probability_generic(reference, reference_real(f), reference_real(reference_tolerance));
         for (double tol : tolerances) {
             const auto r = crush_probability(scene, f, options(tol));
             const double truth = true_error(r, ref.log_value);

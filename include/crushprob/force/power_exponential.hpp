@@ -7,6 +7,7 @@
 #include <crushprob/core/error.hpp>
 #include <crushprob/core/incomplete_gamma_sum.hpp>
 #include <crushprob/core/special_functions.hpp>
+#include <crushprob/force/power_exponential_moments.hpp>
 
 #include <cmath>
 #include <limits>
@@ -39,6 +40,7 @@ public:
         log_prefactor_ = c_ * a_ - d_ - (b_ + 1) * log_c_;
         if (detail::is_integer_gamma_order(Real(b_ + 1)) && b_ + 1 <= detail::integer_gamma_ratio_polynomial<Real>::max_order)
             survival_sum_ = detail::integer_gamma_ratio_polynomial<Real>(static_cast<int>(b_ + 1));
+        root_moment_ = detail::excess_moment_polynomial<Real>(a_, b_, c_, d_, Real(0.5));
     }
 
     /// Shift a ≥ 0 of the normalised force in (f+a)^b.
@@ -105,6 +107,10 @@ public:
     /// at most 64 (order() 0 otherwise): the survival's incomplete gamma in a few
     /// dozen multiply-adds, with its coefficients formed once, here.
     const detail::integer_gamma_ratio_polynomial<Real>& survival_sum() const { return survival_sum_; }
+    /// The excess moment ∫_z^∞ (√x − √z) g(x) dx in closed form, for an integer b
+    /// of at most 63 (serves() false otherwise): Eq. 7's strength 1/√Φ makes it of
+    /// Eq. 1, and its coefficients are formed once, here.
+    const detail::excess_moment_polynomial<Real>& root_excess_moment() const { return root_moment_; }
     /// A copy with mass one: d shifted by ln(mass).
     power_exponential_force normalised() const {
         return power_exponential_force(a_, b_, c_, d_ + log_survival(Real(0)));
@@ -115,6 +121,7 @@ private:
     Real log_c_;
     Real log_prefactor_;
     detail::integer_gamma_ratio_polynomial<Real> survival_sum_{0};
+    detail::excess_moment_polynomial<Real> root_moment_;
 };
 
 }  // namespace crushprob
