@@ -1559,9 +1559,17 @@ bool power_exponential_closed_form(const power_exponential_force<Real>& force, c
     const Real order = strength.exponent() + 1;
     if (!(order > 0)) return false;
     if (order != Real(0.5)) {
-        // Other orders form their coefficients here, b multiply-adds.
+        // Other orders form their coefficients here, b multiply-adds, and take Γ(ν, y)
+        // from Boost, whose errors (overflow or non-convergence far out, ν of 1e300)
+        // hand the point to the quadrature rather than to the caller.
         const excess_moment_polynomial<Real> moments(force.a(), force.b(), force.c(), force.d(), order);
-        return moments.serves() && power_exponential_closed_form(moments, strength, mean_force, result);
+        if (!moments.serves()) return false;
+        try {
+            return power_exponential_closed_form(moments, strength, mean_force, result);
+        } catch (const std::exception&) {
+            result = probability_result<Real>{};
+            return false;
+        }
     }
     return force.root_excess_moment().serves() &&
            power_exponential_closed_form(force.root_excess_moment(), strength, mean_force, result);
