@@ -415,6 +415,10 @@ struct strength_cdf_forms {
     }
     Real log_cdf_of(const Real& x, const Real& mean_force) const { return self().log_cdf(Real(x * mean_force)); }
     Real cdf_of(const Real& x, const Real& mean_force) const { return self().cdf(Real(x * mean_force)); }
+    /// H/mass at Φ = x F̄, the by-parts integrand's factor.
+    Real normalised_cdf_of(const Real& x, const Real& mean_force, const Real& mass) const {
+        return self().cdf_of(x, mean_force) / mass;
+    }
 
 private:
     const Derived& self() const { return static_cast<const Derived&>(*this); }
@@ -476,7 +480,7 @@ Real weibull_log_cdf_of(const Real& shape, const Real& scale, const Real& x, con
 
 /// The plain Weibull: its cdf as the model gives it, and its logarithm exactly.
 template <class Real>
-struct strength_at<weibull_strength<Real>, Real> {
+struct strength_at<weibull_strength<Real>, Real> : strength_cdf_forms<strength_at<weibull_strength<Real>, Real>, Real> {
     using W = working_precision_t<Real>;
     const weibull_strength<Real>& model;
     Real radius;
@@ -536,6 +540,37 @@ struct strength_at<power_law_strength<Real>, Real> : strength_cdf_forms<strength
         if (!(phi < hi)) return total;
         if (root) return 2 * model.k() * (phi - lo) / (sqrt(phi) + root_lo);
         return model.cdf(phi);
+    }
+    /// H/mass, from the ratios (Φ/Φ_hi)^ν where H itself is below the normal
+    /// numbers (a steep power far below 1 N) and the quotient is not:
+    /// (Φ_lo/Φ_hi)^ν expm1(ν ln(Φ/Φ_lo)) / (−expm1(−ν ln(Φ_hi/Φ_lo))) for ν > 0.
+    Real normalised_cdf_of(const Real& x, const Real& mean_force, const Real& total_mass) const {
+        using std::exp;
+        const Real phi = x * mean_force;
+        const Real value = cdf(phi);
+        const Real nu = model.exponent() + 1;
+        if (value >= safe_log_threshold<Real>() || !(phi > lo) || !(phi < hi) || !(nu > 0) || !(lo > 0))
+            return value / total_mass;
+        const Real span = boost::math::log1p(Real((hi - lo) / lo));
+        return exp(-nu * span) * boost::math::expm1(Real(nu * boost::math::log1p(Real((phi - lo) / lo)))) /
+               -boost::math::expm1(Real(-nu * span));
+    }
+    /// ln H (the log-space pass, where even H/mass underflows); below the normal
+    /// numbers from logarithms, ln(k/ν) + ν ln Φ + ln(−expm1(−ν ln(Φ/Φ_lo))) for
+    /// ν = a + 1 > 0 and its mirror for ν < 0, ln k + ln ln(Φ/Φ_lo) for ν = 0,
+    /// where the difference of powers keeps a few bits or none.
+    Real log_cdf(const Real& phi) const {
+        using std::exp;
+        using std::log;
+        const Real value = cdf(phi);
+        if (value >= safe_log_threshold<Real>() || !(phi > lo) || !(phi < hi)) return log(value);
+        const Real nu = model.exponent() + 1;
+        if (lo == 0) return log(Real(model.k() / nu)) + nu * log(phi);
+        // ln(Φ/Φ_lo) > 0 without the cancellation of ln Φ − ln Φ_lo.
+        const Real span = boost::math::log1p(Real((phi - lo) / lo));
+        if (nu == 0) return log(model.k()) + log(span);
+        if (nu > 0) return log(Real(model.k() / nu)) + nu * log(phi) + log(Real(-boost::math::expm1(Real(-nu * span))));
+        return log(Real(model.k() / -nu)) + nu * log(lo) + log(Real(-boost::math::expm1(Real(nu * span))));
     }
 };
 
@@ -761,7 +796,7 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
             const Real v = g.log_pdf(x) + h.log_cdf_of(x, mean_force) - log_mass;
             return v == -inf ? Real(0) : Real(exp(v - shift));
         } else {
-            const Real cdf = h.cdf_of(x, mean_force) / mass;
+            const Real cdf = h.normalised_cdf_of(x, mean_force, mass);
             if constexpr (direct) {
                 return g.pdf(x) * inverse_scale * cdf;
             } else {

@@ -164,6 +164,27 @@ TEST(Eq7ClosedForm, DeclinesWhereItDoesNotServeAndTheGenericPathAnswers) {
     }
 }
 
+TEST(Eq7ClosedForm, SteepStrengthFarBelowOneNewtonAgreesInBothPaths) {
+    // Found by a random sweep of the closed form against the generic path: a
+    // strength k Φ^62.2 on [7.7e-6, 8.1e-4] N with Eq. 1 at b = 54 and 54.5. The
+    // generic path was off by ln √2 at every F̄ (the power law's mass, see
+    // test_strength_models) and, at 3e-9 N, by 0.46 more with an estimate of 2e-4:
+    // H(xF̄) there is below the normal doubles while H/mass is not, and the
+    // by-parts integrand now forms H/mass from ratios.
+    for (double b : {54.0, 54.5}) {
+        const eq7_parameters p{5.53384, b, 0.0324176, 1514.86, 4.09793e-06, 62.2203, 7.73426e-06, 0.000806051};
+        for (double f : {3.04519e-09, 1e-8, 1e-6}) {
+            const auto r = crush_probability(scene_of<double>(p), f, options(1e-12));
+            const reference_real ref = generic_log_probability(p, f);
+            EXPECT_LE(true_error(r, ref), r.rel_error) << "b = " << b << ", F = " << f;
+            EXPECT_LT(true_error(r, ref), 1e-11) << "b = " << b << ", F = " << f;
+            const auto generic = crushprob::detail::crush_probability_generic(scene_of<double>(p), f, 1e-12);
+            EXPECT_LE(true_error(generic, ref), generic.rel_error) << "b = " << b << ", F = " << f;
+            EXPECT_LT(true_error(generic, ref), 1e-11) << "b = " << b << ", F = " << f;
+        }
+    }
+}
+
 TEST(Eq7ClosedForm, ExcessMomentPolynomialServesOnlyIntegerPowersInRange) {
     EXPECT_TRUE(crushprob::detail::excess_moment_polynomial<double>(2.6, 53, 15, 54, 0.5).serves());
     EXPECT_TRUE(crushprob::detail::excess_moment_polynomial<double>(0, 0, 1, 0, 0.5).serves());

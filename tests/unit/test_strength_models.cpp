@@ -138,6 +138,18 @@ TEST(PowerLawStrength, DoubleAgreesWithFiftyDigits) {
     }
 }
 
+TEST(PowerLawStrength, SteepPowerWhoseLowerEndUnderflowsKeepsItsMass) {
+    // a = 62.2 on [7.7e-6, 8.1e-4] N: Φ_lo^{a+1} = e^{−744.7} is below the
+    // subnormal doubles' resolution, the mass k ∫ Φ^a is e^{−462}. Factored from
+    // the lower end the mass came out √2 too large (found by a random scene sweep).
+    const double k = 4.09793e-06, a = 62.2203, lo = 7.73426e-06, hi = 0.000806051;
+    const crushprob::power_law_strength<double> d(k, a, lo, hi);
+    const crushprob::power_law_strength<mp> m{mp(k), mp(a), mp(lo), mp(hi)};
+    EXPECT_LT(crushprob_test::relative_difference(d.mass(), m.mass()), 1e-13);
+    for (double phi : {1e-4, 5e-4, 8e-4})
+        EXPECT_LT(crushprob_test::relative_difference(d.cdf(phi), m.cdf(mp(phi))), 1e-13) << phi;
+}
+
 TEST(PowerLawStrength, LogarithmicCaseMatchesClosedForm) {
     const crushprob::power_law_strength<double> s(0.5, -1.0, 2.0, 50.0);
     EXPECT_NEAR(s.cdf(10.0), 0.5 * std::log(5.0), 1e-15);

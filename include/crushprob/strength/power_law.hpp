@@ -118,14 +118,19 @@ public:
 private:
     static constexpr const char* model = "power_law_strength";
 
-    /// ∫_lo^hi t^a dt for 0 <= lo <= hi = lo^b expm1(b ln(hi/lo)) / b with b = a + 1,
-    /// the logarithm as log1p((hi-lo)/lo) so that hi close to lo keeps its digits.
+    /// ∫_lo^hi t^a dt for 0 <= lo <= hi with b = a + 1, as the larger end's power
+    /// times a relative difference: hi^b (−expm1(−bL))/b for b > 0, lo^b expm1(bL)/b
+    /// for b < 0, with L = ln(hi/lo) as log1p((hi−lo)/lo) so that hi close to lo
+    /// keeps its digits. The smaller end's power underflows first (a = 62.2 from
+    /// 7.7e-6 N: lo^b = e^{−744.7}, a subnormal double rounded to e^{−744.4}, where
+    /// the integral is e^{−450}): factored out, it put the mass 41 % off.
     Real integral(const Real& lo, const Real& hi) const {
         using std::pow;
         const Real b = exponent_ + 1;
         if (lo == 0) return pow(hi, b) / b;  // only reachable with b > 0
         const Real L = boost::math::log1p((hi - lo) / lo);
         if (b == 0) return L;
+        if (b > 0) return pow(hi, b) * -boost::math::expm1(-b * L) / b;
         return pow(lo, b) * boost::math::expm1(b * L) / b;
     }
 
