@@ -722,7 +722,11 @@ Real log_space_scale(const ForceAt& g, const StrengthAt& h, LogG& log_g, const R
     if (x_hi < inf) visit(x_hi);
     if (f_break < x_hi) visit(f_break);
     using std::abs;
-    Real step = decay_length(log_g, x_lo, x_hi, Real(x_hi < inf ? Real((x_hi - x_lo) / 64) : Real(1 + x_lo)));
+    // Where g rises from x_lo (no decay length), steps from a 64th of the scale of
+    // one, as the panels take it, not of the whole span: from x_lo = 1 to 1e6 the
+    // first step of 15625 passed over a peak of g·H at x = 8 (K9).
+    const Real span = x_hi - x_lo < 1 + x_lo ? Real(x_hi - x_lo) : Real(1 + x_lo);
+    Real step = decay_length(log_g, x_lo, x_hi, Real(span / 64));
     // Steps that move x at all (a decay length below an ulp of x_lo would not).
     const Real least = 64 * boost::math::tools::epsilon<Real>() * abs(x_lo);
     if (step < least) step = least;

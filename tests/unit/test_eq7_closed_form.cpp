@@ -185,6 +185,23 @@ TEST(Eq7ClosedForm, SteepStrengthFarBelowOneNewtonAgreesInBothPaths) {
     }
 }
 
+TEST(Eq7ClosedForm, SteepStrengthOverAWideRangeFindsThePeakInLogSpace) {
+    // k Φ^62.2 on [1e-6, 1] N (rejected as "mass -nan" before K7) with Eq. 1 at
+    // b = 54.5, generic path: at 1e-6 N, H/mass is below e^{−870} wherever g lives
+    // and only the log-space pass can sum it; its scan for the scale stepped by a
+    // 64th of x_hi − x_lo = 1e6 where g rises from x_lo = 1, passed over the peak of
+    // g·H at x ≈ 8, and returned ln P = −∞ with an estimate of 1.4e-14 (K9).
+    for (double b : {54.0, 54.5}) {
+        const eq7_parameters p{2.6, b, 15, 54, 1, 62.2, 1e-6, 1};
+        for (double f : {1e-8, 1e-6, 1e-3}) {
+            const auto r = crush_probability(scene_of<double>(p), f, options(1e-12));
+            const reference_real ref = generic_log_probability(p, f);
+            EXPECT_LE(true_error(r, ref), r.rel_error) << "b = " << b << ", F = " << f;
+            EXPECT_LT(true_error(r, ref), 1e-11) << "b = " << b << ", F = " << f;
+        }
+    }
+}
+
 TEST(Eq7ClosedForm, ExcessMomentPolynomialServesOnlyIntegerPowersInRange) {
     EXPECT_TRUE(crushprob::detail::excess_moment_polynomial<double>(2.6, 53, 15, 54, 0.5).serves());
     EXPECT_TRUE(crushprob::detail::excess_moment_polynomial<double>(0, 0, 1, 0, 0.5).serves());
