@@ -1035,13 +1035,116 @@ void require_mean_force(const Real& mean_force) {
         throw_invalid("crush_probability", "mean_force", "must be positive and finite", format_value(mean_force));
 }
 
+/// A piece of a size integral in closed form, scaled like the integrand, with
+/// the relative rounding error of its value; `found` is false where the piece
+/// needs the quadrature.
+template <class Real>
+struct exact_piece_result {
+    bool found = false;
+    Real value = 0, rounding = 0;
+};
+
+/// The hook of scenes without a closed-form piece.
+template <class Real>
+exact_piece_result<Real> no_exact_piece(const Real&, const Real&, const Real&) {
+    return {};
+}
+
+/// Eq. 15 where Eq. 11's exponential regime holds over a whole piece [a, b] of
+/// the radius index (docs/theory.md § 3.2): with a characteristic stress and
+/// uniform radii, Φ(R)/F̄ = k (ρ + I)², k = 4σ(R_max − R_min)²/F̄,
+/// ρ = R_min/(R_max − R_min), so ln S = ln C + B2 u is a quadratic in J = ρ + I,
+/// −P (J − J₀)² + E₀, and its integral an erfc difference:
+///   ∫_a^b S dI = C e^{B2 u(a)} (√π / 2√P) [erfcx(A) − e^{−(B² − A²)} erfcx(B)]
+/// for A = √P (ρ + a − J₀) ≥ 0 (B likewise at b), mirrored for B ≤ 0, and
+/// C e^{E₀} (√π / 2√P) [erf(B) + erf(−A)] across the vertex. The normalised
+/// model (ln S(0 | I) subtracted per index) has no such form.
+template <class Real>
+class exponential_regime_piece {
+public:
+    exponential_regime_piece(const two_regime_force<Real>& force, const characteristic_stress_strength<Real>& strength,
+                             const uniform_radius<Real>& size, const Real& mean_force)
+        : terms_(force.terms()), usable_(!force.is_normalised() && force.terms().log_tail_factor >
+                                                                        -std::numeric_limits<Real>::infinity()) {
+        using W = working_precision_t<Real>;
+        const W width = W(size.radius_max()) - W(size.radius_min());
+        const W k = 4 * W(strength.sigma()) * width * width / W(mean_force);
+        rho_ = W(size.radius_min()) / width;
+        curvature_ = -W(terms_.B2) * W(terms_.cos_theta) * k;
+        slope_ = W(terms_.B2) * W(terms_.sin_theta);
+        vertex_ = slope_ / (2 * curvature_);
+        usable_ = usable_ && (boost::math::isnormal)(static_cast<Real>(curvature_)) &&
+                  (boost::math::isfinite)(static_cast<Real>(vertex_)) && (boost::math::isfinite)(static_cast<Real>(k));
+        k_ = k;
+    }
+
+    exact_piece_result<Real> operator()(const Real& a, const Real& b, const Real& shift) const {
+        using W = working_precision_t<Real>;
+        using std::abs;
+        using std::exp;
+        using std::sqrt;
+        exact_piece_result<Real> out;
+        if (!usable_ || !(boost::math::isfinite)(shift)) return out;
+        // The regime holds over the whole piece when it holds at its middle: the
+        // cuts are where it changes.
+        const Real middle = (a + b) / 2;
+        if (!(u_at(middle) >= W(terms_.u_break))) return out;
+        const W exponent_a = W(terms_.B2) * u_at(a), exponent_b = W(terms_.B2) * u_at(b);
+        const W root = sqrt(curvature_);
+        const W from_a = rho_ + W(a) - vertex_, from_b = rho_ + W(b) - vertex_;
+        const Real half_root_pi_over_root = static_cast<Real>(W(boost::math::constants::root_pi<Real>()) / (2 * root));
+        Real bracket;
+        W exponent;
+        if (from_a >= 0 || from_b <= 0) {
+            // On one side of the vertex: from the end nearer to it, where S is largest.
+            const bool rising_side = from_b <= 0;
+            const W near = rising_side ? -from_b : from_a, far = rising_side ? -from_a : from_b;
+            exponent = rising_side ? exponent_b : exponent_a;
+            const W drop = curvature_ * (far - near) * (far + near);
+            // Over under one e-fold the bracket would cancel; the quadrature's
+            // panel is exact there anyway.
+            if (!(drop >= 1)) return out;
+            bracket = scaled_erfc_of_root<Real>(W(curvature_ * near * near));
+            // erfcx falls on the positive axis: the far end is below e^{−drop} of the near one.
+            if (drop < 38)
+                bracket -= static_cast<Real>(exp(-drop)) * scaled_erfc_of_root<Real>(W(curvature_ * far * far));
+        } else {
+            exponent = slope_ * slope_ / (4 * curvature_) - slope_ * rho_;
+            bracket = static_cast<Real>(boost::math::erf(static_cast<Real>(root * from_b)) +
+                                        boost::math::erf(static_cast<Real>(-root * from_a)));
+        }
+        const Real value =
+            static_cast<Real>(exp(static_cast<Real>(W(terms_.log_tail_factor) + exponent - W(shift)))) *
+            half_root_pi_over_root * bracket;
+        if (!(value >= safe_log_threshold<Real>()) || !(boost::math::isfinite)(value)) return out;
+        out.found = true;
+        out.value = value;
+        // The exponential's argument carries ε of its terms; erfcx and erf a few ε.
+        out.rounding = 4 * boost::math::tools::epsilon<Real>() *
+                       (8 + abs(terms_.log_tail_factor) + static_cast<Real>(abs(exponent)) + abs(shift));
+        return out;
+    }
+
+private:
+    /// u at radius index I, in the working precision: x = k (ρ + I)².
+    working_precision_t<Real> u_at(const Real& index) const {
+        using W = working_precision_t<Real>;
+        const W j = rho_ + W(index);
+        return k_ * j * j * W(terms_.cos_theta) + W(index) * W(terms_.sin_theta);
+    }
+
+    const two_regime_terms<Real>& terms_;
+    bool usable_;
+    working_precision_t<Real> rho_ = 0, k_ = 0, curvature_ = 1, slope_ = 0, vertex_ = 0;
+};
+
 /// ∫ exp(log_f) over [0, 1] split at `cuts`, for the size integrals: scaled by
 /// the larger end value (the integrands here peak at an end: a survival falling
 /// with size, or rising), each piece graded from its left end by the
 /// integrand's decay length.
-template <unsigned N, class Real, class LogF, class ScaledF>
+template <unsigned N, class Real, class LogF, class ScaledF, class ExactPiece>
 log_integral<Real> integrate_over_index_with(LogF&& log_f, ScaledF&& scaled_f, const index_cuts<Real>& cuts,
-                                             const Real& tolerance) {
+                                             const Real& tolerance, ExactPiece&& exact_piece) {
     using std::exp;
     using std::log;
     const Real inf = std::numeric_limits<Real>::infinity();
@@ -1062,25 +1165,30 @@ log_integral<Real> integrate_over_index_with(LogF&& log_f, ScaledF&& scaled_f, c
     panel_set<Real, N> panels;
     Real a = 0;
     auto no_bound = [](const Real&) { return Real(-1); };
+    Real exact_sum = 0, exact_rounding = 0;
     for (std::size_t k = 0; k <= cuts.count; ++k) {
         const Real b = k < cuts.count ? cuts.at[k] : Real(1);
-        if (b > a) {
+        const exact_piece_result<Real> exact = b > a ? exact_piece(a, b, shift) : exact_piece_result<Real>{};
+        if (exact.found) {
+            exact_sum += exact.value;
+            exact_rounding = std::max(exact_rounding, exact.rounding);
+        } else if (b > a) {
             // Over the whole range the ends fall by under 8 e-folds: one panel, no
             // grading, and no difference quotient to pay for (for Eq. 13 each
             // evaluation here is a strength integral).
             const bool flat = cuts.count == 0 && left - right < 8 && right - left < 8;
-            const Real first = flat ? Real(1) : Real(N == 15 ? 4 : 8) * decay_length(log_f, a, b, Real(b - a));
+            const Real first = flat ? Real(1) : Real(N == 7 ? 2 : N == 15 ? 4 : 8) * decay_length(log_f, a, b, Real(b - a));
             add_graded(panels, f, a, b, first, Real(0), tolerance, no_bound);
         }
         a = b;
     }
-    panels.refine(f, tolerance);
-    const Real sum = panels.value();
+    panels.refine(f, tolerance, exact_sum);
+    const Real sum = panels.value() + exact_sum;
     if (!(sum > 0)) return out;
     out.log_value = shift + log(sum);
     out.value = scaled_value(shift, sum);
     out.rel_error = panels.error() / sum;
-    out.rounding = integrand_rounding(Real(0), shift);
+    out.rounding = std::max(integrand_rounding(Real(0), shift), exact_rounding);
     return out;
 }
 
@@ -1094,13 +1202,24 @@ log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, cons
 
 /// `scaled_f(x, shift, inverse_scale)` is e^{log_f(x) − shift}, formed directly
 /// where the integrand can skip the logarithm (inverse_scale: e^{−shift}, or 0
-/// where that is not a normal number).
+/// where that is not a normal number). `exact_piece(a, b, shift)` integrates a
+/// piece between cuts in closed form where it can (exact_piece_result::found).
+template <class Real, class LogF, class ScaledF, class ExactPiece>
+log_integral<Real> integrate_over_index(LogF&& log_f, ScaledF&& scaled_f, const index_cuts<Real>& cuts,
+                                        const Real& tolerance, ExactPiece&& exact_piece) {
+    // The size integrands are smooth between their cuts: at loose tolerances the
+    // 7-point rule's estimate |K7 − G3| meets them on one panel per piece.
+    if (tolerance >= Real(1e-5))
+        return integrate_over_index_with<7>(log_f, scaled_f, cuts, tolerance, exact_piece);
+    return with_kronrod_order(tolerance, [&](auto n) {
+        return integrate_over_index_with<decltype(n)::value>(log_f, scaled_f, cuts, tolerance, exact_piece);
+    });
+}
+
 template <class Real, class LogF, class ScaledF>
 log_integral<Real> integrate_over_index(LogF&& log_f, ScaledF&& scaled_f, const index_cuts<Real>& cuts,
                                         const Real& tolerance) {
-    return with_kronrod_order(tolerance, [&](auto n) {
-        return integrate_over_index_with<decltype(n)::value>(log_f, scaled_f, cuts, tolerance);
-    });
+    return integrate_over_index(log_f, scaled_f, cuts, tolerance, no_exact_piece<Real>);
 }
 
 template <class Real, class LogF>
@@ -1142,11 +1261,12 @@ Real shared_tail_shape_ceiling() {
     return Real(10);
 }
 
-/// Below this requested tolerance the shared-node path is not taken: the
+/// Below this requested tolerance the fast paths inside the generic composition
+/// (Eq. 13's shared nodes, Eq. 15's closed-form pieces) are not taken: the
 /// 50-digit references of the tests and benchmarks (1e-14 and tighter) stay
-/// those of the adaptive nested path, an algorithm independent of it.
+/// those of the adaptive quadrature, an algorithm independent of them.
 template <class Real>
-Real shared_tail_tolerance_floor() {
+Real fast_path_tolerance_floor() {
     return Real(1e-13);
 }
 
@@ -1301,7 +1421,23 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                 if (!(density > 0)) return Real(0);
                 return density * g.scaled_survival(x, shift, inverse_scale);
             };
-            const auto outer = integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
+            constexpr bool exponential_closed_form = std::is_same_v<Force, two_regime_force<Real>> &&
+                                                     std::is_same_v<Strength, characteristic_stress_strength<Real>> &&
+                                                     std::is_same_v<Size, uniform_radius<Real>>;
+            const auto outer = [&] {
+                if constexpr (exponential_closed_form) {
+                    if (!(tolerance >= fast_path_tolerance_floor<Real>()))
+                        return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
+                    const exponential_regime_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force);
+                    return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance,
+                                                [&](const Real& a, const Real& b, const Real& shift) {
+                                                    ++evaluations;
+                                                    return piece(a, b, shift);
+                                                });
+                } else {
+                    return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
+                }
+            }();
             result.evaluations = evaluations;
             result.within_domain = within_domain;
             finish(result, outer.value, outer.log_value, outer.rel_error, outer.rounding);
@@ -1311,7 +1447,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             // shared so that the inner errors, compounded, stay within it.
             cuts.sort_unique();
             if constexpr (shares_tail_nodes<Force, Strength>) {
-                if (tolerance >= shared_tail_tolerance_floor<Real>() &&
+                if (tolerance >= fast_path_tolerance_floor<Real>() &&
                     sc.strength.shape() <= shared_tail_shape_ceiling<Real>()) {
                     // The orders with_kronrod_order gives the inner share for the shared
                     // nodes; outside, 21 points where it gives 31 (the size integrand is
@@ -1493,41 +1629,6 @@ working_precision_t<Real> exp_of_working(const working_precision_t<Real>& v) {
         }
     }
     return exp(v);
-}
-
-/// e^y erfc(√y) for y ≥ 0, accurate where erfc(√y) underflows. Below √y = 26, the
-/// product of erfc and exp at one argument a, √y rounded to Real, with a² formed
-/// in the working precision and split into its rounding to Real and the rest
-/// (taken by one Taylor term of the exponential), and the root's own rounding
-/// r = (y − a²)/(2a) taken back by the Taylor term (ln erfcx)'(a) r =
-/// (2a − 2/(√π erfcx(a))) r. Above it the asymptotic series
-/// (1/(a√π)) Σ (−1)^k (2k−1)!!/(2a²)^k, whose terms fall until k ≈ a², summed until
-/// a term is below ε of the sum (8 terms for double). Only a², y − a² and the
-/// series touch the working precision: long double's x87 arithmetic is slow.
-template <class Real>
-Real scaled_erfc_of_root(const working_precision_t<Real>& y) {
-    using W = working_precision_t<Real>;
-    using std::abs;
-    using std::exp;
-    using std::sqrt;
-    const Real inverse_root_pi = 1 / boost::math::constants::root_pi<Real>();
-    const Real a = sqrt(static_cast<Real>(y));
-    if (a >= 26) {
-        const W root = sqrt(y), step = 1 / (2 * y);
-        W term = 1, sum = 1;
-        for (int k = 1; k < 200; ++k) {
-            term *= -W(2 * k - 1) * step;
-            sum += term;
-            if (abs(term) < boost::math::tools::epsilon<W>() * sum) break;
-        }
-        return static_cast<Real>(sum / root) * inverse_root_pi;
-    }
-    const W square = W(a) * W(a);
-    const Real square_rounded = static_cast<Real>(square);
-    const Real square_rest = static_cast<Real>(square - W(square_rounded));
-    const Real root_rest = static_cast<Real>(y - square) / (2 * a);
-    const Real value = exp(square_rounded) * fast_erfc(a) * (1 + square_rest);
-    return value * (1 + root_rest * (2 * a - 2 * inverse_root_pi / value));
 }
 
 /// e^y Γ(ν, y) for y ≥ 0: the root form for ν = 1/2, else Boost's incomplete gamma

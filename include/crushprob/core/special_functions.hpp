@@ -6,6 +6,7 @@
 /// and differences of erfc, accurate where the values underflow the real type.
 
 #include <crushprob/core/error.hpp>
+#include <crushprob/core/working_precision.hpp>
 
 #include <boost/math/constants/constants.hpp>
 #include <boost/math/quadrature/gauss.hpp>
@@ -54,6 +55,42 @@ inline long double fast_erfc(long double x) { return std::erfc(x); }
 template <class Real>
 Real fast_erfc(const Real& x) {
     return boost::math::erfc(x);
+}
+
+/// e^y erfc(√y) for y ≥ 0, accurate where erfc(√y) underflows. Below √y = 26, the
+/// product of erfc and exp at one argument a, √y rounded to Real, with a² formed
+/// in the working precision and split into its rounding to Real and the rest
+/// (taken by one Taylor term of the exponential), and the root's own rounding
+/// r = (y − a²)/(2a) taken back by the Taylor term (ln erfcx)'(a) r =
+/// (2a − 2/(√π erfcx(a))) r. Above it the asymptotic series
+/// (1/(a√π)) Σ (−1)^k (2k−1)!!/(2a²)^k, whose terms fall until k ≈ a², summed until
+/// a term is below ε of the sum (8 terms for double). Only a², y − a² and the
+/// series touch the working precision: long double's x87 arithmetic is slow.
+template <class Real>
+Real scaled_erfc_of_root(const working_precision_t<Real>& y) {
+    using W = working_precision_t<Real>;
+    using std::abs;
+    using std::exp;
+    using std::sqrt;
+    const Real inverse_root_pi = 1 / boost::math::constants::root_pi<Real>();
+    const Real a = sqrt(static_cast<Real>(y));
+    if (!(a > 0)) return Real(1);
+    if (a >= 26) {
+        const W root = sqrt(y), step = 1 / (2 * y);
+        W term = 1, sum = 1;
+        for (int k = 1; k < 200; ++k) {
+            term *= -W(2 * k - 1) * step;
+            sum += term;
+            if (abs(term) < boost::math::tools::epsilon<W>() * sum) break;
+        }
+        return static_cast<Real>(sum / root) * inverse_root_pi;
+    }
+    const W square = W(a) * W(a);
+    const Real square_rounded = static_cast<Real>(square);
+    const Real square_rest = static_cast<Real>(square - W(square_rounded));
+    const Real root_rest = static_cast<Real>(y - square) / (2 * a);
+    const Real value = exp(square_rounded) * fast_erfc(a) * (1 + square_rest);
+    return value * (1 + root_rest * (2 * a - 2 * inverse_root_pi / value));
 }
 
 /// y^n for an integer n ≥ 1 by repeated squaring: about 2 log2 n multiplications,
