@@ -1107,7 +1107,7 @@ public:
             bracket = scaled_erfc_of_root<Real>(W(curvature_ * near * near));
             // erfcx falls on the positive axis: the far end is below e^{−drop} of the near one.
             if (drop < 38)
-                bracket -= static_cast<Real>(exp(-drop)) * scaled_erfc_of_root<Real>(W(curvature_ * far * far));
+                bracket -= exp(static_cast<Real>(-drop)) * scaled_erfc_of_root<Real>(W(curvature_ * far * far));
         } else {
             exponent = slope_ * slope_ / (4 * curvature_) - slope_ * rho_;
             bracket = static_cast<Real>(boost::math::erf(static_cast<Real>(root * from_b)) +
