@@ -20,7 +20,7 @@ ir() {  # ir DRIVER SCENE TOL PASSES: total instructions of one driver run
   grep -o 'Collected : [0-9]*' "$work/log" | grep -o '[0-9]*$'
 }
 printf "%-6s %-8s %18s %18s %8s\n" scene tol "Ir/point $before" "Ir/point $after" ratio
-for case in "eq7 1e-12 1" "eq8 1e-12 20" "eq15 1e-12 1" "eq13 1e-10 1" "call 1e-12 1"; do
+for case in "eq7 1e-12 1" "eq8 1e-12 20" "eq15 1e-4 1" "eq15 1e-12 1" "eq13 1e-10 1" "call 1e-12 1"; do
   set -- $case
   per=()
   for rev in "$before" "$after"; do

@@ -1431,8 +1431,9 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                     const exponential_regime_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force);
                     return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance,
                                                 [&](const Real& a, const Real& b, const Real& shift) {
-                                                    ++evaluations;
-                                                    return piece(a, b, shift);
+                                                    const auto closed = piece(a, b, shift);
+                                                    evaluations += closed.found;
+                                                    return closed;
                                                 });
                 } else {
                     return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);

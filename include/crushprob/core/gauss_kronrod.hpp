@@ -63,9 +63,12 @@ private:
     }
 };
 
+/// One panel's range, Kronrod value and |K − G|. No default member values: a
+/// panel set's storage (64 of them) is written before it is read, and zeroing
+/// it cost more than an Eq. 15 point's closed form.
 template <class Real>
 struct panel {
-    Real a = 0, b = 0, value = 0, error = 0;
+    Real a, b, value, error;
 };
 
 /// Panels of one integral, each integrated by the N-point Kronrod rule; up to
@@ -145,7 +148,7 @@ private:
         return p;
     }
 
-    std::array<panel<Real>, Capacity> panels_{};
+    std::array<panel<Real>, Capacity> panels_;  // the first count_ are set
     Real frozen_value_ = 0, frozen_error_ = 0;
     std::size_t count_ = 0;
     std::size_t evaluations_ = 0;
