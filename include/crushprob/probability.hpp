@@ -951,6 +951,14 @@ void add_quadratic_roots(index_cuts<Real>& cuts, const Real& a, const Real& b, c
     if (q != 0) cuts.push(c / q);
 }
 
+/// Eq. 11 with a characteristic stress and uniform radii: Φ(R(I))/F̄ and u are
+/// quadratics in the radius index, so the regime crossings are roots of a
+/// quadratic and the exponential regime's pieces are erfc differences.
+template <class Force, class Strength, class Size, class Real>
+constexpr bool two_regime_quadratic_in_index = std::is_same_v<Force, two_regime_force<Real>> &&
+                                               std::is_same_v<Strength, characteristic_stress_strength<Real>> &&
+                                               std::is_same_v<Size, uniform_radius<Real>>;
+
 /// Adds the radius indices in (0, 1) where Φ(R(I))/F̄ crosses the force's regime
 /// break. For Eq. 15's models, Φ = 4σR² with R affine in I and a break affine in
 /// I, the distance is a quadratic in I whose roots are solved for; otherwise sign
@@ -964,10 +972,7 @@ void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Stren
             const Real f_break = force_break_point(force, index);
             return deterministic_strength(strength, sizes.radius(index)) / mean_force - f_break;
         };
-        constexpr bool quadratic = std::is_same_v<Force, two_regime_force<Real>> &&
-                                   std::is_same_v<Strength, characteristic_stress_strength<Real>> &&
-                                   std::is_same_v<Size, uniform_radius<Real>>;
-        if constexpr (quadratic) {
+        if constexpr (two_regime_quadratic_in_index<Force, Strength, Size, Real>) {
             const Real b0 = force.break_point(Real(0)), b1 = force.break_point(Real(1));
             if (b0 > 0 && b1 > 0) {  // break_point is −1 where f* ≤ 0: affine only when both are real breaks
                 add_quadratic_roots(cuts, 4 * strength.sigma() * sizes.width * sizes.width / mean_force,
@@ -1051,7 +1056,7 @@ exact_piece_result<Real> no_exact_piece(const Real&, const Real&, const Real&) {
 }
 
 /// Eq. 15 where Eq. 11's exponential regime holds over a whole piece [a, b] of
-/// the radius index (docs/theory.md § 3.2): with a characteristic stress and
+/// the radius index (docs/theory.md § 4.1): with a characteristic stress and
 /// uniform radii, Φ(R)/F̄ = k (ρ + I)², k = 4σ(R_max − R_min)²/F̄,
 /// ρ = R_min/(R_max − R_min), so ln S = ln C + B2 u is a quadratic in J = ρ + I,
 /// −P (J − J₀)² + E₀, and its integral an erfc difference:
@@ -1089,7 +1094,6 @@ public:
         // cuts are where it changes.
         const Real middle = (a + b) / 2;
         if (!(u_at(middle) >= W(terms_.u_break))) return out;
-        const W exponent_a = W(terms_.B2) * u_at(a), exponent_b = W(terms_.B2) * u_at(b);
         const W root = sqrt(curvature_);
         const W from_a = rho_ + W(a) - vertex_, from_b = rho_ + W(b) - vertex_;
         const Real half_root_pi_over_root = static_cast<Real>(W(boost::math::constants::root_pi<Real>()) / (2 * root));
@@ -1099,7 +1103,7 @@ public:
             // On one side of the vertex: from the end nearer to it, where S is largest.
             const bool rising_side = from_b <= 0;
             const W near = rising_side ? -from_b : from_a, far = rising_side ? -from_a : from_b;
-            exponent = rising_side ? exponent_b : exponent_a;
+            exponent = W(terms_.B2) * u_at(rising_side ? b : a);
             const W drop = curvature_ * (far - near) * (far + near);
             // Over under one e-fold the bracket would cancel; the quadrature's
             // panel is exact there anyway.
@@ -1421,23 +1425,19 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                 if (!(density > 0)) return Real(0);
                 return density * g.scaled_survival(x, shift, inverse_scale);
             };
-            constexpr bool exponential_closed_form = std::is_same_v<Force, two_regime_force<Real>> &&
-                                                     std::is_same_v<Strength, characteristic_stress_strength<Real>> &&
-                                                     std::is_same_v<Size, uniform_radius<Real>>;
             const auto outer = [&] {
-                if constexpr (exponential_closed_form) {
-                    if (!(tolerance >= fast_path_tolerance_floor<Real>()))
-                        return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
-                    const exponential_regime_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force);
-                    return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance,
-                                                [&](const Real& a, const Real& b, const Real& shift) {
-                                                    const auto closed = piece(a, b, shift);
-                                                    evaluations += closed.found;
-                                                    return closed;
-                                                });
-                } else {
-                    return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
+                if constexpr (two_regime_quadratic_in_index<Force, Strength, Size, Real>) {
+                    if (tolerance >= fast_path_tolerance_floor<Real>()) {
+                        const exponential_regime_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force);
+                        return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance,
+                                                    [&](const Real& a, const Real& b, const Real& shift) {
+                                                        const auto closed = piece(a, b, shift);
+                                                        evaluations += closed.found;
+                                                        return closed;
+                                                    });
+                    }
                 }
+                return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
             }();
             result.evaluations = evaluations;
             result.within_domain = within_domain;
