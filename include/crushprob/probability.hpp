@@ -1617,21 +1617,6 @@ probability_result<Real> crush_probability(const scene<exponential_tail_force<Re
 
 namespace detail {
 
-/// e^v for v in the working precision: for double, the double exponential of the
-/// rounded v and one Taylor term for the rounding, v − (double)v, which ε|v|
-/// relative would otherwise cost (1e-13 at v = −600); elsewhere exp itself.
-template <class Real>
-working_precision_t<Real> exp_of_working(const working_precision_t<Real>& v) {
-    using std::exp;
-    if constexpr (std::is_same_v<Real, double> && std::is_same_v<working_precision_t<Real>, long double>) {
-        if (v > -700 && v < 700) {
-            const double rounded = static_cast<double>(v);
-            return static_cast<long double>(std::exp(rounded)) * (1 + (v - rounded));
-        }
-    }
-    return exp(v);
-}
-
 /// e^y Γ(ν, y) for y ≥ 0: the root form for ν = 1/2, else Boost's incomplete gamma
 /// relative to its integrand, Γ(ν, y) e^y y^{1−ν}.
 template <class Real>

@@ -316,7 +316,7 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
     const Real x_tail = x_break > 0 ? x_break : Real(0);
     const Real u_tail = x_break > 0 ? terms.u_break : u0;
     // The exponential regime's factor at x_tail, A2 e^{B2 u}: e^{−βt} is in the weights.
-    const Real factor = exp(terms.log_a2 + terms.B2 * u_tail - log_norm);
+    const Real factor = terms.exponential_density(u_tail, log_norm);
     Real tail_value = 0, tail_error = 0;
     for (std::size_t p = 0; p < tail.panels; ++p) {
         const auto r = shared_tail_panel(tail, p, x_tail, cdf);

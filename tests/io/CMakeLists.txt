@@ -6,6 +6,7 @@ foreach(name IN LISTS io_tests)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE CRUSHPROB_IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  crushprob_test_target(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 find_package(Threads REQUIRED)
@@ -23,6 +24,7 @@ endif()
 find_program(CRUSHPROB_LMP lmp)
 add_executable(test_lammps_deck test_lammps_deck.cpp)
 target_link_libraries(test_lammps_deck PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest_main)
+crushprob_test_target(test_lammps_deck)
 target_compile_definitions(test_lammps_deck PRIVATE
   CRUSHPROB_LMP_EXECUTABLE="${CRUSHPROB_LMP}"
   CRUSHPROB_LAMMPS_DECK="${PROJECT_SOURCE_DIR}/examples/lammps/in.compress"

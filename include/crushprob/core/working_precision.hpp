@@ -13,6 +13,9 @@
 /// default), whose precision and exponent range cover both; other types compute
 /// in themselves.
 
+#include <cmath>
+#include <type_traits>
+
 namespace crushprob {
 namespace detail {
 
@@ -26,6 +29,21 @@ struct working_precision<double> {
 };
 template <class Real>
 using working_precision_t = typename working_precision<Real>::type;
+
+/// e^v for v in the working precision: for double, the double exponential of the
+/// rounded v and one Taylor term for the rounding, v − (double)v, which ε|v|
+/// relative would otherwise cost (1e-13 at v = −600); elsewhere exp itself.
+template <class Real>
+working_precision_t<Real> exp_of_working(const working_precision_t<Real>& v) {
+    using std::exp;
+    if constexpr (std::is_same_v<Real, double> && std::is_same_v<working_precision_t<Real>, long double>) {
+        if (v > -700 && v < 700) {
+            const double rounded = static_cast<double>(v);
+            return static_cast<long double>(std::exp(rounded)) * (1 + (v - rounded));
+        }
+    }
+    return exp(v);
+}
 
 }  // namespace detail
 }  // namespace crushprob

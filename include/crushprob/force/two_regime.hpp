@@ -6,6 +6,7 @@
 
 #include <crushprob/core/error.hpp>
 #include <crushprob/core/special_functions.hpp>
+#include <crushprob/core/working_precision.hpp>
 
 #include <boost/math/constants/constants.hpp>
 
@@ -28,8 +29,8 @@ struct two_regime_terms {
     /// B2 = −1e-308), −∞ when A2 = 0; ln T, T = that factor times e^{B2 u_break},
     /// the mass of the exponential regime.
     Real log_tail_factor = 0, log_tail_mass = 0;
-    /// ln A2, −∞ when A2 = 0.
-    Real log_a2 = 0;
+    /// A2 and ln A2 (−∞ when A2 = 0).
+    Real a2 = 0, log_a2 = 0;
     /// 1/(σ√2), z_b = (u_break − μ)/(σ√2) and erfc(z_b).
     Real inverse_width = 1, z_break = 0, erfc_break = 0;
     /// A1/(2 cos θ) and T, for the one-erfc form of the survival.
@@ -60,6 +61,7 @@ struct two_regime_terms {
         log_gauss_weight = A1 > 0 ? Real(log(A1) - log(2 * cos_theta)) : -inf;
         log_tail_factor = A2 > 0 ? Real(log(A2) - log(-B2) - log(cos_theta)) : -inf;
         log_tail_mass = log_tail_factor + B2 * u_break;
+        a2 = A2;
         log_a2 = A2 > 0 ? Real(log(A2)) : -inf;
         inverse_width = 1 / (sigma * boost::math::constants::root_two<Real>());
         z_break = (u_break - mu) * inverse_width;
@@ -81,6 +83,23 @@ struct two_regime_terms {
             return log_gauss - z * z / 2;
         }
         return log_a2 + B2 * u;
+    }
+
+    /// A2 e^{B2 u} / e^{log_scale}, the exponential regime's density at u over a
+    /// scale. The exponent is formed in the working precision, exponentiated by
+    /// exp_of_working and A2 multiplied afterwards: e^{ln A2 + B2 u − log_scale} rounded in double is off by
+    /// |ln A2 + B2 u − log_scale| ε relative, 1.3 ulp at the paper's break, and the
+    /// shared-tail nest multiplies a whole regime by this one number
+    /// (docs/performance.md, Eq. 13). Log-space where the product leaves the range.
+    Real exponential_density(const Real& u, const Real& log_scale) const {
+        using std::exp;
+        using working = working_precision_t<Real>;
+        if (!(a2 > 0)) return 0;
+        const working exponent = working(B2) * working(u) - working(log_scale);
+        const working value = working(a2) * exp_of_working<Real>(exponent);
+        if ((boost::math::isfinite)(value) && value >= working((std::numeric_limits<Real>::min)()))
+            return Real(value);
+        return exp(Real(working(log_a2) + exponent));
     }
 
     /// ln ∫_u^∞ G dv / cos θ, the unnormalised survival as a function of u.
