@@ -1069,8 +1069,7 @@ class exponential_regime_piece {
 public:
     exponential_regime_piece(const two_regime_force<Real>& force, const characteristic_stress_strength<Real>& strength,
                              const uniform_radius<Real>& size, const Real& mean_force)
-        : terms_(force.terms()), usable_(!force.is_normalised() && force.terms().log_tail_factor >
-                                                                        -std::numeric_limits<Real>::infinity()) {
+        : terms_(force.terms()) {
         using W = working_precision_t<Real>;
         const W width = W(size.radius_max()) - W(size.radius_min());
         const W k = 4 * W(strength.sigma()) * width * width / W(mean_force);
@@ -1078,7 +1077,8 @@ public:
         curvature_ = -W(terms_.B2) * W(terms_.cos_theta) * k;
         slope_ = W(terms_.B2) * W(terms_.sin_theta);
         vertex_ = slope_ / (2 * curvature_);
-        usable_ = usable_ && (boost::math::isnormal)(static_cast<Real>(curvature_)) &&
+        usable_ = !force.is_normalised() && terms_.log_tail_factor > -std::numeric_limits<Real>::infinity() &&
+                  (boost::math::isnormal)(static_cast<Real>(curvature_)) &&
                   (boost::math::isfinite)(static_cast<Real>(vertex_)) && (boost::math::isfinite)(static_cast<Real>(k));
         k_ = k;
     }
@@ -1138,7 +1138,7 @@ private:
     }
 
     const two_regime_terms<Real>& terms_;
-    bool usable_;
+    bool usable_ = false;
     working_precision_t<Real> rho_ = 0, k_ = 0, curvature_ = 1, slope_ = 0, vertex_ = 0;
 };
 
