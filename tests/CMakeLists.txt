@@ -7,26 +7,27 @@ find_package(nlohmann_json 3 REQUIRED)
 #    (support/crushprob_test_pch.hpp): they took about 6 s to parse in each
 #    test translation unit;
 #  - in Release it is compiled with CRUSHPROB_TEST_OPTIMIZATION instead of
-#    -O3: the tests run as fast (their time is in the 50-digit references,
-#    which -Og optimises as well) and build in half the time. The examples
+#    -O3: the tests build in half the time and run about 14 % longer (their
+#    time is in the 50-digit references, which -Og optimises as well). The examples
 #    and benchmarks, and the figure tests that run them, keep -O3; the asan
 #    preset builds the same tests at clang -O1 (docs/reliability.md).
 option(CRUSHPROB_TEST_PCH "Precompile the tests' third-party headers once" ON)
 set(CRUSHPROB_TEST_OPTIMIZATION "-Og" CACHE STRING
     "Optimisation flag of the test executables in Release builds (empty: the build type's own)")
-add_library(crushprob_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/crushprob_test_pch.cpp)
-target_link_libraries(crushprob_test_pch PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest
-                      nlohmann_json::nlohmann_json)
-target_compile_options(crushprob_test_pch PRIVATE $<$<CONFIG:Release>:${CRUSHPROB_TEST_OPTIMIZATION}>)
-if(CRUSHPROB_TEST_PCH)
-  target_precompile_headers(crushprob_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/crushprob_test_pch.hpp)
-endif()
+# The header's own target goes through the same function: a reused precompiled
+# header needs the flags it was built with.
 function(crushprob_test_target name)
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:${CRUSHPROB_TEST_OPTIMIZATION}>)
-  if(CRUSHPROB_TEST_PCH)
+  if(CRUSHPROB_TEST_PCH AND name STREQUAL "crushprob_test_pch")
+    target_precompile_headers(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/crushprob_test_pch.hpp)
+  elseif(CRUSHPROB_TEST_PCH)
     target_precompile_headers(${name} REUSE_FROM crushprob_test_pch)
   endif()
 endfunction()
+add_library(crushprob_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/crushprob_test_pch.cpp)
+target_link_libraries(crushprob_test_pch PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest
+                      nlohmann_json::nlohmann_json)
+crushprob_test_target(crushprob_test_pch)
 
 # One GoogleTest executable per tests/unit/*.cpp, so a suite is added by adding a file.
 file(GLOB CRUSHPROB_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)

@@ -310,7 +310,6 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
                                                          const shared_tail_nodes<Real, N, Capacity>& tail,
                                                          const Real& u0, const Real& log_norm, const Cdf& cdf,
                                                          const Real& shape, const Real& tolerance) {
-    using std::exp;
     shared_tail_integral<Real> out;
     const Real x_break = (terms.u_break - u0) / terms.cos_theta;
     const Real x_tail = x_break > 0 ? x_break : Real(0);

@@ -3,7 +3,7 @@
 
 // The third-party headers of the test suites, precompiled once and reused by
 // every GoogleTest target (tests/CMakeLists.txt, CRUSHPROB_TEST_PCH): parsing
-// them took about 6 s of each test translation unit, a third of CI's builds.
+// them took 6.4 s of each test translation unit under g++.
 // Only third-party headers belong here, so that crushprob's own headers are
 // still parsed in every test and checked for self-containedness by
 // crushprob_header_compile, which does not use this file.

@@ -136,20 +136,21 @@ TEST(SharedTailNest, WeibullCdfOfTheHazardIsWithinTwoUlpsOfFiftyDigits) {
 TEST(SharedTailNest, ExponentialRegimeFactorIsWithinOneUlpOfFiftyDigits) {
     double worst = 0;
     for (double A2 : {0.013, 1.0, 20.3, 977.0})
-        for (double B2 : {-0.37, -4.67, -41.3})
+        for (double B2 : {-0.37, -4.67, -41.3}) {
+            const crushprob::detail::two_regime_terms<double> terms(0.74, 0.40, 0.34, A2, B2, -41.6, 0.9);
             for (double log_scale : {0.0, -3.71, 12.9})
                 for (int k = 0; k <= 400; ++k) {
                     const double u = -3 + 8.0 * k / 400 + 1e-9 * (k % 7);
-                    const crushprob::detail::two_regime_terms<double> terms(0.74, 0.40, 0.34, A2, B2, -41.6, 0.9);
                     const reference_real exact =
                         reference_real(A2) * exp(reference_real(B2) * reference_real(u) - reference_real(log_scale));
                     const double got = terms.exponential_density(u, log_scale);
                     worst = std::max(worst, static_cast<double>(abs((reference_real(got) - exact) / exact)));
                 }
+        }
     EXPECT_LT(worst, epsilon);
     const crushprob::detail::two_regime_terms<double> no_tail(0.74, 0.40, 0.34, 0.0, -4.67, -41.6, 0.9);
     EXPECT_EQ(no_tail.exponential_density(0.9, 0.0), 0.0);
-    // Past the range of a double the log-space form answers, as e^{−∞} = 0 or ∞.
+    // Past the range of a double: 0 below it (the log-space form), ∞ above it.
     const crushprob::detail::two_regime_terms<double> paper(0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9);
     EXPECT_EQ(paper.exponential_density(400.0, 0.0), 0.0);
     EXPECT_EQ(paper.exponential_density(-400.0, 0.0), std::numeric_limits<double>::infinity());
