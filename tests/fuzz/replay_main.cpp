@@ -1,5 +1,5 @@
-// Runs a libFuzzer target on files, for builds without libFuzzer (g++, the
-// sanitizer preset): every corpus file and every former crash is a regression
+// Runs a libFuzzer target on files, for builds without libFuzzer (g++, clang
+// without CRUSHPROB_FUZZ): every corpus file and every former crash is a regression
 // test. Arguments are files or directories (each regular file inside is run).
 
 #include <cstddef>
