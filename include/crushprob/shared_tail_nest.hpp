@@ -19,6 +19,7 @@
 /// radius index whose estimate misses the tolerance reports it, for the caller
 /// to integrate that index adaptively instead.
 
+#include <crushprob/core/compensated_sum.hpp>
 #include <crushprob/core/gauss_kronrod.hpp>
 #include <crushprob/core/special_functions.hpp>
 #include <crushprob/force/two_regime.hpp>
@@ -316,17 +317,20 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
     const Real u_tail = x_break > 0 ? terms.u_break : u0;
     // The exponential regime's factor at x_tail, A2 e^{B2 u}: e^{−βt} is in the weights.
     const Real factor = terms.exponential_density(u_tail, log_norm);
-    Real tail_value = 0, tail_error = 0;
+    // The panels' sums compensated, their nodes' sums not: measured, that was
+    // where the rounding of the result came from (docs/performance.md).
+    compensated_sum<Real> tail_sum;
+    Real tail_error = 0;
     for (std::size_t p = 0; p < tail.panels; ++p) {
         const auto r = shared_tail_panel(tail, p, x_tail, cdf);
-        tail_value += r.first;
+        tail_sum.add(r.first);
         tail_error += r.second;
     }
     out.evaluations = tail.panels * N;
-    tail_value *= factor;
-    tail_error *= factor;
     const auto remainder = shared_tail_remainder(tail.beta, tail.end, x_tail, cdf, shape);
-    tail_value += factor * remainder.value;
+    tail_sum.add(remainder.value);
+    const Real tail_value = factor * tail_sum.value();
+    tail_error *= factor;
     // The Gaussian regime below the break, on its own panels.
     Real sum = tail_value;
     Real error = tail_error + factor * remainder.error;

@@ -10,6 +10,7 @@
 // force, a strength independent of size); and it must not allocate.
 
 #include <crushprob/shared_tail_nest.hpp>
+#include <crushprob/core/compensated_sum.hpp>
 #include <crushprob/force/two_regime.hpp>
 #include <crushprob/probability.hpp>
 #include <crushprob/size/uniform_radius.hpp>
@@ -198,6 +199,49 @@ TEST(SharedTailNest, ErrorEstimateBoundsTheTrueErrorAgainstFiftyDigits) {
         for (double f : {2.0, 40.0, 400.0}) {
             const auto ref = crush_probability(scene50, reference_real(f), options(reference_real("1e-18")));
             expect_honest(scene, ref.log_value, f, c.name);
+        }
+    }
+}
+
+TEST(CompensatedSum, IsTheFiftyDigitSumRoundedOnce) {
+    // 3000 terms of both signs over 30 orders of magnitude, as the panels of a
+    // nest give: within half an ulp (plus the correction's own rounding) of the
+    // 50-digit sum, where the plain sum is off by 3 ulps.
+    crushprob::detail::compensated_sum<double> compensated;
+    double plain = 0;
+    reference_real exact = 0;
+    unsigned state = 12345;
+    for (int k = 0; k < 3000; ++k) {
+        state = state * 1103515245u + 12345u;
+        const double mantissa = 1 + (state >> 8) / 16777216.0;
+        const double term = (k % 7 == 3 ? -0.5 : 1.0) * mantissa * std::ldexp(1.0, -static_cast<int>(state % 100));
+        compensated.add(term);
+        plain += term;
+        exact += reference_real(term);
+    }
+    const double rounded = static_cast<double>(exact);
+    EXPECT_LE(std::abs(compensated.value() - rounded), std::abs(rounded) * epsilon);
+    EXPECT_GT(std::abs(plain - rounded), 2 * std::abs(rounded) * epsilon) << "the case must be one a plain sum gets wrong";
+    // Cancellation: the big terms leave the small one exactly.
+    crushprob::detail::compensated_sum<double> cancelling(1e16);
+    for (double term : {1.0, -1e16, 1e-3}) cancelling.add(term);
+    EXPECT_EQ(cancelling.value(), 1.001);
+}
+
+TEST(SharedTailNest, PaperSceneIsWithinOneEpsilonOfFiftyDigitsAtTightTolerances) {
+    // Nested GSL quadrature reaches 2.2e-16 on the paper's scene; with the sums
+    // of panels and of the Kronrod nodes in plain double this path gave 3.6e-16,
+    // 4.0e-16 and 3.2e-16 at these points (compensated_sum.hpp).
+    const eq13_case paper = cases().front();
+    const auto scene = paper.make<double>();
+    const auto scene50 = paper.make<reference_real>();
+    for (double f : {40.0, 190.0, 250.0}) {
+        const reference_real reference =
+            crush_probability(scene50, reference_real(f), options(reference_real("1e-18"))).value;
+        for (double tol : {1e-10, 1e-12}) {
+            const auto r = crush_probability(scene, f, options(tol));
+            const double error = static_cast<double>(abs(reference_real(r.value) / reference - 1));
+            EXPECT_LE(error, epsilon) << "F = " << f << ", tol = " << tol << ", P = " << r.value;
         }
     }
 }

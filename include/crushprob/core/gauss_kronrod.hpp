@@ -13,6 +13,8 @@
 /// margin on smooth integrands (QUADPACK's rescaled estimate is smaller, and
 /// can fall below the true error).
 
+#include <crushprob/core/compensated_sum.hpp>
+
 #include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/tools/precision.hpp>
@@ -114,9 +116,9 @@ public:
     }
 
     Real value() const {
-        Real sum = frozen_value_;
-        for (std::size_t k = 0; k < count_; ++k) sum += panels_[k].value;
-        return sum;
+        compensated_sum<Real> sum(frozen_value_);
+        for (std::size_t k = 0; k < count_; ++k) sum.add(panels_[k].value);
+        return sum.value();
     }
     Real error() const {
         Real sum = frozen_error_;
@@ -133,12 +135,15 @@ private:
         const auto& rule = kronrod_rule<Real, N>::get();
         const Real centre = (a + b) / 2;
         const Real half = (b - a) / 2;
-        Real k_sum = 0, g_sum = 0;
+        // The Gauss sum only gauges the error: a plain sum serves it.
+        compensated_sum<Real> kronrod_sum;
+        Real g_sum = 0;
         for (unsigned i = 0; i < N; ++i) {
             const Real value = f(Real(centre + half * rule.node[i]));
-            k_sum += rule.kronrod[i] * value;
+            kronrod_sum.add(rule.kronrod[i] * value);
             g_sum += rule.gauss[i] * value;
         }
+        const Real k_sum = kronrod_sum.value();
         evaluations_ += N;
         panel<Real> p;
         p.a = a;
