@@ -317,8 +317,9 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
     const Real u_tail = x_break > 0 ? terms.u_break : u0;
     // The exponential regime's factor at x_tail, A2 e^{B2 u}: e^{−βt} is in the weights.
     const Real factor = terms.exponential_density(u_tail, log_norm);
-    // The panels' sums compensated, their nodes' sums not: measured, that was
-    // where the rounding of the result came from (docs/performance.md).
+    // The sum over panels compensated, each panel's sum over its nodes not:
+    // compensating those too changed no result of the benchmark's 30 points and
+    // cost 7 % more instructions per Eq. 13 point.
     compensated_sum<Real> tail_sum;
     Real tail_error = 0;
     for (std::size_t p = 0; p < tail.panels; ++p) {
