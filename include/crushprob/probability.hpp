@@ -1429,12 +1429,21 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                 if constexpr (two_regime_quadratic_in_index<Force, Strength, Size, Real>) {
                     if (tolerance >= fast_path_tolerance_floor<Real>()) {
                         const exponential_regime_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force);
-                        return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance,
-                                                    [&](const Real& a, const Real& b, const Real& shift) {
-                                                        const auto closed = piece(a, b, shift);
-                                                        evaluations += closed.found;
-                                                        return closed;
-                                                    });
+                        auto closed_piece = [&](const Real& a, const Real& b, const Real& shift) {
+                            const auto closed = piece(a, b, shift);
+                            evaluations += closed.found;
+                            return closed;
+                        };
+                        // What the closed form leaves, the sizes in the Gaussian regime, is
+                        // met by one 21-point panel where the general choice takes 31:
+                        // 26.0 → 19.0 evaluations per point at 1e-9 and 1e-12 on the
+                        // paper's scene, the same error (the general choice stays: for
+                        // Eq. 13's adaptive nest or Eq. 15 over lognormal radii 21 points
+                        // cost up to 16 % more).
+                        if (tolerance < Real(1e-7))
+                            return integrate_over_index_with<21>(log_integrand, scaled_integrand, cuts, tolerance,
+                                                                 closed_piece);
+                        return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance, closed_piece);
                     }
                 }
                 return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);

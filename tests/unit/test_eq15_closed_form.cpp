@@ -64,6 +64,10 @@ TEST(Eq15ClosedForm, ThePaperSceneAgreesWithFiftyDigitQuadratureAtEveryTolerance
                 // No quadrature left: rounding only, at any tolerance.
                 EXPECT_LE(r.evaluations, 3u) << "F = " << fbar;
                 EXPECT_LE(error, 2e-15) << "F = " << fbar << " tol " << tolerance;
+            } else if (fbar <= 250 && tolerance < 1e-7) {
+                // The Gaussian-regime piece on one 21-point panel, beside the ends, the
+                // closed form and the decay length's two points (31-point panels: 36).
+                EXPECT_LE(r.evaluations, 26u) << "F = " << fbar << " tol " << tolerance;
             }
         }
     }
