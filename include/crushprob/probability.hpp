@@ -1208,16 +1208,28 @@ log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, cons
 /// where the integrand can skip the logarithm (inverse_scale: e^{−shift}, or 0
 /// where that is not a normal number). `exact_piece(a, b, shift)` integrates a
 /// piece between cuts in closed form where it can (exact_piece_result::found).
-template <class Real, class LogF, class ScaledF, class ExactPiece>
+/// `TightOrder`, where not 0, replaces with_kronrod_order's choice: 15 points
+/// down to 1e-7 and TightOrder below, for a caller whose tolerances stay at or
+/// above fast_path_tolerance_floor and which measured that order cheaper. Only
+/// those orders are instantiated then: with the general ones beside them, g++
+/// inlined less of Eq. 15's integrand and its points at 1e-4 ran 5 % more
+/// instructions.
+template <unsigned TightOrder = 0, class Real, class LogF, class ScaledF, class ExactPiece>
 log_integral<Real> integrate_over_index(LogF&& log_f, ScaledF&& scaled_f, const index_cuts<Real>& cuts,
                                         const Real& tolerance, ExactPiece&& exact_piece) {
     // The size integrands are smooth between their cuts: at loose tolerances the
     // 7-point rule's estimate |K7 − G3| meets them on one panel per piece.
     if (tolerance >= Real(1e-5))
         return integrate_over_index_with<7>(log_f, scaled_f, cuts, tolerance, exact_piece);
-    return with_kronrod_order(tolerance, [&](auto n) {
-        return integrate_over_index_with<decltype(n)::value>(log_f, scaled_f, cuts, tolerance, exact_piece);
-    });
+    if constexpr (TightOrder != 0) {
+        if (tolerance >= Real(1e-7))
+            return integrate_over_index_with<15>(log_f, scaled_f, cuts, tolerance, exact_piece);
+        return integrate_over_index_with<TightOrder>(log_f, scaled_f, cuts, tolerance, exact_piece);
+    } else {
+        return with_kronrod_order(tolerance, [&](auto n) {
+            return integrate_over_index_with<decltype(n)::value>(log_f, scaled_f, cuts, tolerance, exact_piece);
+        });
+    }
 }
 
 template <class Real, class LogF, class ScaledF>
@@ -1429,21 +1441,18 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                 if constexpr (two_regime_quadratic_in_index<Force, Strength, Size, Real>) {
                     if (tolerance >= fast_path_tolerance_floor<Real>()) {
                         const exponential_regime_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force);
-                        auto closed_piece = [&](const Real& a, const Real& b, const Real& shift) {
-                            const auto closed = piece(a, b, shift);
-                            evaluations += closed.found;
-                            return closed;
-                        };
                         // What the closed form leaves, the sizes in the Gaussian regime, is
                         // met by one 21-point panel where the general choice takes 31:
                         // 26.0 → 19.0 evaluations per point at 1e-9 and 1e-12 on the
                         // paper's scene, the same error (the general choice stays: for
                         // Eq. 13's adaptive nest or Eq. 15 over lognormal radii 21 points
                         // cost up to 16 % more).
-                        if (tolerance < Real(1e-7))
-                            return integrate_over_index_with<21>(log_integrand, scaled_integrand, cuts, tolerance,
-                                                                 closed_piece);
-                        return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance, closed_piece);
+                        return integrate_over_index<21>(log_integrand, scaled_integrand, cuts, tolerance,
+                                                        [&](const Real& a, const Real& b, const Real& shift) {
+                                                            const auto closed = piece(a, b, shift);
+                                                            evaluations += closed.found;
+                                                            return closed;
+                                                        });
                     }
                 }
                 return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
