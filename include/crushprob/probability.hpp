@@ -615,12 +615,20 @@ private:
 /// The Kronrod order a tolerance needs: 15 points per panel down to 1e-7, 31
 /// to 1e-20 (double's floor), 61 beyond (multiprecision references). Measured on
 /// the paper's scenes: below 1e-7 the 15-point panels split so often that the
-/// 31-point ones cost fewer evaluations.
-template <class Real, class Body>
+/// 31-point ones cost fewer evaluations. `Tight`, where not 0, is the order
+/// below 1e-7 instead, for a caller whose tolerances stay at or above
+/// fast_path_tolerance_floor and which measured it cheaper; only the orders
+/// chosen are instantiated then (with the general ones beside them, g++ inlined
+/// less of Eq. 15's integrand and its points at 1e-4 ran 5 % more instructions).
+template <unsigned Tight = 0, class Real, class Body>
 decltype(auto) with_kronrod_order(const Real& tolerance, Body&& body) {
     if (tolerance >= Real(1e-7)) return body(std::integral_constant<unsigned, 15>{});
-    if (tolerance >= Real(1e-20)) return body(std::integral_constant<unsigned, 31>{});
-    return body(std::integral_constant<unsigned, 61>{});
+    if constexpr (Tight != 0) {
+        return body(std::integral_constant<unsigned, Tight>{});
+    } else {
+        if (tolerance >= Real(1e-20)) return body(std::integral_constant<unsigned, 31>{});
+        return body(std::integral_constant<unsigned, 61>{});
+    }
 }
 
 /// Decay length of a log-integrand at the left end a of a piece [a, b]:
@@ -1208,12 +1216,7 @@ log_integral<Real> strength_integral(const ForceAt& g, const StrengthAt& h, cons
 /// where the integrand can skip the logarithm (inverse_scale: e^{−shift}, or 0
 /// where that is not a normal number). `exact_piece(a, b, shift)` integrates a
 /// piece between cuts in closed form where it can (exact_piece_result::found).
-/// `TightOrder`, where not 0, replaces with_kronrod_order's choice: 15 points
-/// down to 1e-7 and TightOrder below, for a caller whose tolerances stay at or
-/// above fast_path_tolerance_floor and which measured that order cheaper. Only
-/// those orders are instantiated then: with the general ones beside them, g++
-/// inlined less of Eq. 15's integrand and its points at 1e-4 ran 5 % more
-/// instructions.
+/// `TightOrder`: with_kronrod_order's `Tight`.
 template <unsigned TightOrder = 0, class Real, class LogF, class ScaledF, class ExactPiece>
 log_integral<Real> integrate_over_index(LogF&& log_f, ScaledF&& scaled_f, const index_cuts<Real>& cuts,
                                         const Real& tolerance, ExactPiece&& exact_piece) {
@@ -1221,15 +1224,9 @@ log_integral<Real> integrate_over_index(LogF&& log_f, ScaledF&& scaled_f, const 
     // 7-point rule's estimate |K7 − G3| meets them on one panel per piece.
     if (tolerance >= Real(1e-5))
         return integrate_over_index_with<7>(log_f, scaled_f, cuts, tolerance, exact_piece);
-    if constexpr (TightOrder != 0) {
-        if (tolerance >= Real(1e-7))
-            return integrate_over_index_with<15>(log_f, scaled_f, cuts, tolerance, exact_piece);
-        return integrate_over_index_with<TightOrder>(log_f, scaled_f, cuts, tolerance, exact_piece);
-    } else {
-        return with_kronrod_order(tolerance, [&](auto n) {
-            return integrate_over_index_with<decltype(n)::value>(log_f, scaled_f, cuts, tolerance, exact_piece);
-        });
-    }
+    return with_kronrod_order<TightOrder>(tolerance, [&](auto n) {
+        return integrate_over_index_with<decltype(n)::value>(log_f, scaled_f, cuts, tolerance, exact_piece);
+    });
 }
 
 template <class Real, class LogF, class ScaledF>

@@ -22,15 +22,15 @@ namespace detail {
 /// which evaluate it at their nodes without the argument checks, share these.
 template <class Real>
 struct two_regime_terms {
-    Real cos_theta = 1, sin_theta = 0, mu = 0, sigma = 1, B2 = -1, u_break = 0;
+    Real cos_theta = 1, sin_theta = 0, mu = 0, sigma = 1, A2 = 0, B2 = -1, u_break = 0;
     /// ln(A1/(σ√2π)), ln(A1/(2 cos θ)): −∞ when A1 = 0.
     Real log_gauss = 0, log_gauss_weight = 0;
     /// ln(A2/(−B2 cos θ)) as a sum of logarithms (the quotient overflows for
     /// B2 = −1e-308), −∞ when A2 = 0; ln T, T = that factor times e^{B2 u_break},
     /// the mass of the exponential regime.
     Real log_tail_factor = 0, log_tail_mass = 0;
-    /// A2 and ln A2 (−∞ when A2 = 0).
-    Real a2 = 0, log_a2 = 0;
+    /// ln A2, −∞ when A2 = 0.
+    Real log_a2 = 0;
     /// 1/(σ√2), z_b = (u_break − μ)/(σ√2) and erfc(z_b).
     Real inverse_width = 1, z_break = 0, erfc_break = 0;
     /// A1/(2 cos θ) and T, for the one-erfc form of the survival.
@@ -43,9 +43,9 @@ struct two_regime_terms {
     bool one_erfc = false;
 
     two_regime_terms() = default;
-    two_regime_terms(const Real& A1, const Real& mu_, const Real& sigma_, const Real& A2, const Real& B2_,
+    two_regime_terms(const Real& A1, const Real& mu_, const Real& sigma_, const Real& A2_, const Real& B2_,
                      const Real& theta_deg, const Real& u_break_)
-        : mu(mu_), sigma(sigma_), B2(B2_), u_break(u_break_) {
+        : mu(mu_), sigma(sigma_), A2(A2_), B2(B2_), u_break(u_break_) {
         using std::abs;
         using std::exp;
         using std::log;
@@ -61,7 +61,6 @@ struct two_regime_terms {
         log_gauss_weight = A1 > 0 ? Real(log(A1) - log(2 * cos_theta)) : -inf;
         log_tail_factor = A2 > 0 ? Real(log(A2) - log(-B2) - log(cos_theta)) : -inf;
         log_tail_mass = log_tail_factor + B2 * u_break;
-        a2 = A2;
         log_a2 = A2 > 0 ? Real(log(A2)) : -inf;
         inverse_width = 1 / (sigma * boost::math::constants::root_two<Real>());
         z_break = (u_break - mu) * inverse_width;
@@ -94,9 +93,9 @@ struct two_regime_terms {
     Real exponential_density(const Real& u, const Real& log_scale) const {
         using std::exp;
         using working = working_precision_t<Real>;
-        if (!(a2 > 0)) return 0;
+        if (!(A2 > 0)) return 0;
         const working exponent = working(B2) * working(u) - working(log_scale);
-        const working value = working(a2) * exp_of_working<Real>(exponent);
+        const working value = working(A2) * exp_of_working<Real>(exponent);
         if ((boost::math::isfinite)(value) && value >= working((std::numeric_limits<Real>::min)()))
             return Real(value);
         return exp(Real(working(log_a2) + exponent));
