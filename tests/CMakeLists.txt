@@ -78,6 +78,16 @@ if(CRUSHPROB_HEADER_COMPILE_CHECK)
   endif()
 endif()
 
+# The erfcx table of core/erfcx.hpp is what scripts/generate_erfcx_table.cpp writes.
+add_executable(generate_erfcx_table ${PROJECT_SOURCE_DIR}/scripts/generate_erfcx_table.cpp)
+target_link_libraries(generate_erfcx_table PRIVATE Boost::headers crushprob_warnings)
+add_test(NAME erfcx_table_is_generated
+  COMMAND ${CMAKE_COMMAND}
+    -DGENERATOR=$<TARGET_FILE:generate_erfcx_table>
+    -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/erfcx_table.hpp
+    -DEXPECTED=${PROJECT_SOURCE_DIR}/include/crushprob/core/detail/erfcx_table.hpp
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/support/compare_generated.cmake)
+
 # find_package(crushprob) from an install prefix, as a consumer would.
 add_test(NAME consumer_find_package
   COMMAND ${CMAKE_COMMAND}

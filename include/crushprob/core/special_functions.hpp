@@ -5,6 +5,7 @@
 /// Special functions in log space: the upper incomplete gamma function, erfc
 /// and differences of erfc, accurate where the values underflow the real type.
 
+#include <crushprob/core/erfcx.hpp>
 #include <crushprob/core/error.hpp>
 #include <crushprob/core/working_precision.hpp>
 
@@ -18,6 +19,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace crushprob {
 
@@ -48,9 +50,11 @@ Real log_diff_exp(const Real& a, const Real& b) {
 
 namespace detail {
 
-/// erfc in the fastest accurate form for the type: the C library's for the
-/// built-in floating types (a few ulps, a fraction of Boost's cost), Boost's otherwise.
-inline double fast_erfc(double x) { return std::erfc(x); }
+/// erfc in the fastest accurate form for the type: for double, through the
+/// table erfcx of core/erfcx.hpp (one exponential where the C library's takes
+/// two); the C library's for long double (a few ulps, a fraction of Boost's
+/// cost); Boost's otherwise.
+inline double fast_erfc(double x) { return erfc_by_erfcx(x); }
 inline long double fast_erfc(long double x) { return std::erfc(x); }
 template <class Real>
 Real fast_erfc(const Real& x) {
@@ -66,6 +70,8 @@ Real fast_erfc(const Real& x) {
 /// (1/(a√π)) Σ (−1)^k (2k−1)!!/(2a²)^k, whose terms fall until k ≈ a², summed until
 /// a term is below ε of the sum (8 terms for double). Only a², y − a² and the
 /// series touch the working precision: long double's x87 arithmetic is slow.
+/// For double, erfcx(a) of core/erfcx.hpp itself, with the same correction for
+/// the rounding of the root and a² split exactly.
 template <class Real>
 Real scaled_erfc_of_root(const working_precision_t<Real>& y) {
     using W = working_precision_t<Real>;
@@ -75,6 +81,12 @@ Real scaled_erfc_of_root(const working_precision_t<Real>& y) {
     const Real inverse_root_pi = 1 / boost::math::constants::root_pi<Real>();
     const Real a = sqrt(static_cast<Real>(y));
     if (!(a > 0)) return Real(1);
+    if constexpr (std::is_same_v<Real, double>) {
+        const exact_square square(a);
+        const double root_rest = static_cast<double>((y - W(square.high)) - W(square.low)) / (2 * a);
+        const double value = erfcx_nonnegative(a);
+        return value * (1 + root_rest * (2 * a - 2 * inverse_root_pi / value));
+    }
     if (a >= 26) {
         const W root = sqrt(y), step = 1 / (2 * y);
         W term = 1, sum = 1;
