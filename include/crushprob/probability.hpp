@@ -1662,7 +1662,9 @@ constexpr int excess_moment_direct_limit = 690;
 /// no e^y is formed, so one exponential serves the end. For ν = 1/2, Γ(1/2, y) =
 /// √π erfc(√y), with the root a rounded to Real and its rounding r = (y − a²)/(2a)
 /// taken back by erfc(a + r) = erfc(a) − (2/√π) e^{−a²} r, whose e^{−a²} is e^{−y}
-/// to O(ra) relative.
+/// to O(ra) relative. For double, erfc(a) = e^{−a²} erfcx(a) = e^{−y} e^{y−a²}
+/// erfcx(a) (core/erfcx.hpp), so that e^{−y} serves erfc as well: one exponential
+/// per end where erfc took another.
 template <class Real>
 Real excess_moment(const excess_moment_polynomial<Real>& moments, const working_precision_t<Real>& y,
                    const Real& polynomial) {
@@ -1674,6 +1676,14 @@ Real excess_moment(const excess_moment_polynomial<Real>& moments, const working_
     const Real& weight = moments.gamma_weight();
     if (moments.order() == Real(0.5)) {
         const Real a = sqrt(z);
+        if constexpr (std::is_same_v<Real, double>) {
+            // y − a², |y − a²| ≤ ε y: e^{y−a²} = 1 + (y − a²) to ε² y².
+            const exact_square square(a);
+            const double gap = static_cast<double>((y - W(square.high)) - W(square.low));
+            const double root_rest = a > 0 ? gap / (2 * a) : 0.0;
+            return decay * (a * polynomial - 2 * weight * root_rest +
+                            weight * boost::math::constants::root_pi<double>() * (1 + gap) * erfcx_nonnegative(a));
+        }
         const Real root_rest = a > 0 ? Real(static_cast<Real>(y - W(a) * W(a)) / (2 * a)) : Real(0);
         return decay * (a * polynomial - 2 * weight * root_rest) +
                weight * boost::math::constants::root_pi<Real>() * fast_erfc(a);
