@@ -5,7 +5,12 @@
 //
 //   crushprob_bench [--references=FILE] [--points=N] [--baseline-points=N]
 //                   [--slow-baseline-points=N] [--repetitions=N] [--curve-points=N]
-//                   [Google Benchmark flags]
+//                   [--paired-rounds=N] [Google Benchmark flags]
+//
+// Besides Google Benchmark's medians, each row's speed-up is also measured
+// paired: passes of the library and of the baseline alternate, and the median
+// of the per-round ratios is printed. The machine's speed drifts by up to half
+// within a run; a drift slower than a round falls on both sides of its ratio.
 //
 // The 50-digit references are slow to compute; they are cached in FILE
 // (default crushprob_bench_references.txt in the working directory), keyed by
@@ -31,6 +36,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -238,6 +244,12 @@ struct row {
     std::size_t baseline_failures = 0;
     std::size_t points = 0, baseline_points = 0;
     double ns = 0, baseline_ns = 0;  // filled from the benchmark runs
+    // One pass over the grid each, for the paired measurement.
+    std::function<void()> library_pass, baseline_pass;
+    // Median, first and third quartiles of the paired ratios, and the rounds.
+    double paired = std::nan(""), paired_low = std::nan(""), paired_high = std::nan("");
+    int paired_rounds = 0;
+    std::string paired_partner;  // the tolerance of the crushprob row paired with this baseline
 };
 
 std::vector<row> rows;
@@ -251,6 +263,7 @@ struct settings {
     int slow_baseline_points = 30;
     int repetitions = 5;
     long curve_points = 100000;
+    int paired_rounds = 21;
 };
 
 std::vector<double> grid(double first, double last, int n) {
@@ -292,6 +305,13 @@ void add_case(const std::string& name, const std::string& reference_key, const S
             r.baseline_evaluations += double(nest.evaluations) / double(baseline_fbars.size());
         }
         r.baseline_failures = nest.failures;
+        r.library_pass = [scene, fbars, options] {
+            for (double f : fbars) benchmark::DoNotOptimize(crush_probability(scene, f, options).value);
+        };
+        r.baseline_pass = [baseline, baseline_fbars, tol] {
+            gsl_nest pass_nest(tol);
+            for (double f : baseline_fbars) benchmark::DoNotOptimize(baseline(pass_nest, f));
+        };
         rows.push_back(r);
     }
     for (std::size_t k = rows.size() - std::size(tolerances); k < rows.size(); ++k) {
@@ -369,10 +389,7 @@ public:
     std::map<std::string, double> ns_per_point;
 };
 
-void print_table(const table_reporter& reporter) {
-    std::printf("\n| scene | tol | ns/point | error | evaluations | baseline ns/point | baseline error | speed-up |"
-                " speed-up at ≤ baseline error |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+void take_medians(const table_reporter& reporter) {
     for (auto& r : rows) {
         char label[96];
         std::snprintf(label, sizeof label, "%s/tol:%.0e", r.scene.c_str(), r.tolerance);
@@ -383,16 +400,83 @@ void print_table(const table_reporter& reporter) {
         r.ns = find("/crushprob");
         r.baseline_ns = find("/gsl_nested");
     }
+}
+
+/// The crushprob row compared with r's baseline at equal or better error: r's
+/// own where its error is no larger, else the cheapest of the scene that is;
+/// null where none is.
+const row* equal_error_partner(const row& r) {
+    if (r.error <= r.baseline_error) return &r;
+    const row* best = nullptr;
+    for (const auto& other : rows)
+        if (other.scene == r.scene && other.error <= r.baseline_error && (!best || other.ns < best->ns)) best = &other;
+    return best;
+}
+
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+/// Alternates passes of the baseline and of its equal-error partner, about two
+/// seconds of CPU per row (at least 5 rounds, at most `max_rounds`), the order
+/// swapped every round; the library's pass is repeated to a quarter of the
+/// baseline's so that a timer tick or an interrupt weighs little on it.
+void measure_paired(int max_rounds) {
+    if (max_rounds <= 0) return;
+    for (auto& r : rows) {
+        const row* partner = equal_error_partner(r);
+        if (!partner) continue;
+        char tolerance[16];
+        std::snprintf(tolerance, sizeof tolerance, "%.0e", partner->tolerance);
+        r.paired_partner = tolerance;
+        double start = cpu_seconds();
+        r.baseline_pass();
+        const double baseline_seconds = cpu_seconds() - start;
+        start = cpu_seconds();
+        partner->library_pass();
+        const double library_seconds = std::max(cpu_seconds() - start, 1e-9);
+        const int repeats = std::max(1, int(baseline_seconds / (4 * library_seconds)));
+        const int rounds = std::clamp(int(2.0 / std::max(baseline_seconds, 1e-9)), 5, std::max(5, max_rounds));
+        std::vector<double> ratios;
+        for (int round = 0; round < rounds; ++round) {
+            double library = 0, baseline = 0;
+            for (int side = 0; side < 2; ++side) {
+                const bool library_turn = (side == 0) == (round % 2 == 0);
+                start = cpu_seconds();
+                if (library_turn)
+                    for (int k = 0; k < repeats; ++k) partner->library_pass();
+                else
+                    r.baseline_pass();
+                (library_turn ? library : baseline) = cpu_seconds() - start;
+            }
+            ratios.push_back((baseline / double(r.baseline_points)) / (library / (double(repeats) * double(partner->points))));
+        }
+        std::sort(ratios.begin(), ratios.end());
+        const auto quantile = [&](double q) { return ratios[std::size_t(q * double(ratios.size() - 1) + 0.5)]; };
+        r.paired = quantile(0.5);
+        r.paired_low = quantile(0.25);
+        r.paired_high = quantile(0.75);
+        r.paired_rounds = rounds;
+    }
+}
+
+void print_table(const table_reporter& reporter) {
+    std::printf("\n| scene | tol | ns/point | error | evaluations | baseline ns/point | baseline error | speed-up |"
+                " speed-up at ≤ baseline error | paired, at ≤ baseline error (quartiles; rounds) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& r : rows) {
-        // The cheapest crushprob row of the scene whose error is no worse than this baseline's.
-        double best = std::nan("");
-        for (const auto& other : rows)
-            if (other.scene == r.scene && other.error <= r.baseline_error && !(other.ns >= best)) best = other.ns;
+        const row* partner = equal_error_partner(r);
         char equal[32] = "none";
-        if (best == best) std::snprintf(equal, sizeof equal, "%.0f×", r.baseline_ns / best);
-        std::printf("| %s | %.0e | %.4g | %.1e | %.1f | %.4g | %.1e%s | %.0f× | %s |\n", r.scene.c_str(), r.tolerance, r.ns,
+        if (partner) std::snprintf(equal, sizeof equal, "%.0f×", r.baseline_ns / partner->ns);
+        char paired[96] = "none";
+        if (r.paired == r.paired)
+            std::snprintf(paired, sizeof paired, "%.0f× (%.0f–%.0f; %d)%s%s", r.paired, r.paired_low, r.paired_high,
+                          r.paired_rounds, partner == &r ? "" : " at tol ", partner == &r ? "" : r.paired_partner.c_str());
+        std::printf("| %s | %.0e | %.4g | %.1e | %.1f | %.4g | %.1e%s | %.0f× | %s | %s |\n", r.scene.c_str(), r.tolerance, r.ns,
                     r.error, r.evaluations, r.baseline_ns, r.baseline_error,
-                    r.baseline_failures ? " (GSL error status)" : "", r.baseline_ns / r.ns, equal);
+                    r.baseline_failures ? " (GSL error status)" : "", r.baseline_ns / r.ns, equal, paired);
     }
     std::printf("\n| scene | curve points | curve ns/point | reused curve ns/point | single points ns/point (tol 1e-12) |"
                 " ratio | reused ratio |\n");
@@ -426,6 +510,7 @@ settings parse_own_flags(int& argc, char** argv) {
         else if (const char* v = value("--slow-baseline-points")) s.slow_baseline_points = std::atoi(v);
         else if (const char* v = value("--repetitions")) s.repetitions = std::atoi(v);
         else if (const char* v = value("--curve-points")) s.curve_points = std::atol(v);
+        else if (const char* v = value("--paired-rounds")) s.paired_rounds = std::atoi(v);
         else argv[kept++] = argv[k];
     }
     argc = kept;
@@ -487,6 +572,8 @@ int main(int argc, char** argv) {
 
     table_reporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
+    take_medians(reporter);
+    measure_paired(s.paired_rounds);
     print_table(reporter);
     benchmark::Shutdown();
     return 0;
