@@ -85,8 +85,7 @@ Real scaled_erfc_of_root(const working_precision_t<Real>& y) {
         const exact_square square(a);
         const double root_rest = static_cast<double>((y - W(square.high)) - W(square.low)) / (2 * a);
         const double value = erfcx_nonnegative(a);
-        // value (1 + r (2a − 2/(√π value))), without the division that would wait on erfcx.
-        return value + root_rest * (2 * a * value - 2 * inverse_root_pi);
+        return value * (1 + root_rest * (2 * a - 2 * inverse_root_pi / value));
     }
     if (a >= 26) {
         const W root = sqrt(y), step = 1 / (2 * y);
