@@ -1010,7 +1010,6 @@ void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Stren
     }
 }
 
-/// Fills the result from P, ln P and the estimated relative error.
 /// Fills the result from P (0: take e^{ln P}), ln P and the estimated relative error.
 template <class Real>
 void finish(probability_result<Real>& result, const Real& value, const Real& log_value, const Real& rel_error,
