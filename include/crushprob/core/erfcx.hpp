@@ -3,16 +3,18 @@
 
 /// \file
 /// The scaled complementary error function erfcx(x) = e^{x²} erfc(x) in double,
-/// and erfc(x) = e^{−x²} erfcx(x) from it, for the closed forms of Eqs. 8 and 15.
+/// and erfc(x) = e^{−x²} erfcx(x) from it, for the closed forms of Eqs. 7, 8 and
+/// 15 and the survival of Eq. 11's Gaussian regime.
 ///
 /// The C library has no erfcx, and its erfc takes two exponentials above
 /// |x| = 1.25; Eq. 15's closed-form pieces took e^{a²} erfc(a), three
 /// exponentials, for what is one smooth function. Here erfcx is a polynomial of
 /// degree 8 on one of 32 intervals of t = 4/(4 + x) (a table written by
 /// scripts/generate_erfcx_table.cpp, derivation in docs/theory.md § 5): one
-/// division and nine multiply–adds, within one ε of 50 digits
-/// (tests/unit/test_erfcx.cpp). erfc above 1.25 is then one exponential of
-/// −x², with x² split exactly so that the exponential's argument is not rounded.
+/// division and a dozen multiplications and additions, within 0.9ε of 50
+/// digits (tests/unit/test_erfcx.cpp). erfc above 1.25 is then one exponential
+/// of −x², with x² split exactly so that the exponential's argument is not
+/// rounded.
 
 #include <crushprob/core/detail/erfcx_table.hpp>
 
@@ -26,8 +28,9 @@ namespace crushprob {
 namespace detail {
 
 /// x² = high + low to within 2^{−106} x², high within 2ε x² of x² and |low|
-/// below that: x is split into 26 leading bits and the rest, whose products are
-/// exact, so neither an FMA nor the compiler contracting one changes the result.
+/// below that, for |x| < 1e150 (the squares finite): x is split into 26 leading
+/// bits and the rest, whose products are exact, so neither an FMA nor the
+/// compiler contracting one changes the result.
 struct exact_square {
     double high, low;
 
