@@ -40,6 +40,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -308,9 +309,10 @@ void add_case(const std::string& name, const std::string& reference_key, const S
         r.library_pass = [scene, fbars, options] {
             for (double f : fbars) benchmark::DoNotOptimize(crush_probability(scene, f, options).value);
         };
-        r.baseline_pass = [baseline, baseline_fbars, tol] {
-            gsl_nest pass_nest(tol);
-            for (double f : baseline_fbars) benchmark::DoNotOptimize(baseline(pass_nest, f));
+        // Its workspaces allocated once, as in the baseline a user would write.
+        const auto pass_nest = std::make_shared<gsl_nest>(tol);
+        r.baseline_pass = [baseline, baseline_fbars, pass_nest] {
+            for (double f : baseline_fbars) benchmark::DoNotOptimize(baseline(*pass_nest, f));
         };
         rows.push_back(r);
     }
@@ -320,19 +322,17 @@ void add_case(const std::string& name, const std::string& reference_key, const S
         std::snprintf(label, sizeof label, "%s/tol:%.0e", name.c_str(), tol);
         const std::string library_name = std::string(label) + "/crushprob";
         const std::string baseline_name = std::string(label) + "/gsl_nested";
-        benchmark::RegisterBenchmark(library_name.c_str(), [scene, fbars, tol](benchmark::State& state) {
-            crushprob::evaluation_options<double> options;
-            options.relative_tolerance = tol;
-            for (auto _ : state)
-                for (double f : fbars) benchmark::DoNotOptimize(crush_probability(scene, f, options).value);
-            state.counters["points"] = double(fbars.size());
-        })->Repetitions(s.repetitions)->ReportAggregatesOnly(true)->MinTime(0.05);
-        benchmark::RegisterBenchmark(baseline_name.c_str(), [baseline, baseline_fbars, tol](benchmark::State& state) {
-            gsl_nest nest(tol);
-            for (auto _ : state)
-                for (double f : baseline_fbars) benchmark::DoNotOptimize(baseline(nest, f));
-            state.counters["points"] = double(baseline_fbars.size());
-        })->Repetitions(s.repetitions)->ReportAggregatesOnly(true)->MinTime(0.05);
+        // The passes the paired measurement times, so that both measure the same loop.
+        const auto timed = [](std::function<void()> pass, std::size_t points) {
+            return [pass = std::move(pass), points](benchmark::State& state) {
+                for (auto _ : state) pass();
+                state.counters["points"] = double(points);
+            };
+        };
+        benchmark::RegisterBenchmark(library_name.c_str(), timed(rows[k].library_pass, rows[k].points))
+            ->Repetitions(s.repetitions)->ReportAggregatesOnly(true)->MinTime(0.05);
+        benchmark::RegisterBenchmark(baseline_name.c_str(), timed(rows[k].baseline_pass, rows[k].baseline_points))
+            ->Repetitions(s.repetitions)->ReportAggregatesOnly(true)->MinTime(0.05);
     }
 }
 
