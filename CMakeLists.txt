@@ -12,6 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 option(CRUSHPROB_BUILD_TESTS "Build the test suites" ${PROJECT_IS_TOP_LEVEL})
 option(CRUSHPROB_BUILD_EXAMPLES "Build the example programs (CLI, DEM kernel, figures)" ${PROJECT_IS_TOP_LEVEL})
 option(CRUSHPROB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(CRUSHPROB_SYNTAX_ONLY_PROGRAMS "Only compile-check (-fsyntax-only) the benchmarks and the figure programs, as the asan preset does" OFF)
 option(CRUSHPROB_WERROR "Treat warnings as errors in the project's own targets" OFF)
 
 # Debian's Boost 1.74 ships Boost::headers (Boost.Math is header-only).
@@ -30,6 +31,24 @@ target_compile_features(crushprob INTERFACE cxx_std_17)
 add_library(crushprob_warnings INTERFACE)
 target_compile_options(crushprob_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${CRUSHPROB_WERROR}>:-Werror>)
+
+# A program no test runs under the sanitizers (the benchmarks, the figure
+# programs: the release stage runs them at -O3, and their parts, the DEM kernel,
+# the fits and the readers, have sanitized tests of their own) is, in the asan
+# tree, only compile-checked: clang emits all its warnings from the front end,
+# and -fsyntax-only stops there (crushprob_bench.cpp: 13 s instead of the 134 s
+# of an ASan -O1 compile). No object file is written, so ninja reruns the check
+# on every build of that tree.
+function(crushprob_program name)
+  cmake_parse_arguments(PARSE_ARGV 1 program "" "" "SOURCES;LIBRARIES")
+  if(CRUSHPROB_SYNTAX_ONLY_PROGRAMS)
+    add_library(${name} OBJECT ${program_SOURCES})
+    target_compile_options(${name} PRIVATE -fsyntax-only)
+  else()
+    add_executable(${name} ${program_SOURCES})
+  endif()
+  target_link_libraries(${name} PRIVATE crushprob::crushprob crushprob_warnings ${program_LIBRARIES})
+endfunction()
 
 install(TARGETS crushprob EXPORT crushprobTargets)
 install(DIRECTORY include/crushprob DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

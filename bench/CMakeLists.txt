@@ -1,6 +1,10 @@
 find_package(benchmark REQUIRED)
 find_package(GSL REQUIRED)
 # GSL serves only the baseline a user would write without crushprob; the
-# library headers never include it.
-add_executable(crushprob_bench crushprob_bench.cpp)
-target_link_libraries(crushprob_bench PRIVATE crushprob::crushprob crushprob_warnings benchmark::benchmark GSL::gsl)
+# library headers never include it. callgrind_driver.cpp is compiled by
+# callgrind_compare.sh against the headers of any commit; here it is only
+# compile-checked, in the trees that check the programs.
+crushprob_program(crushprob_bench SOURCES crushprob_bench.cpp LIBRARIES benchmark::benchmark GSL::gsl)
+if(CRUSHPROB_SYNTAX_ONLY_PROGRAMS)
+  target_sources(crushprob_bench PRIVATE callgrind_driver.cpp)
+endif()

@@ -2,8 +2,10 @@
 # Sanitizers, the clang -Werror build and bounded fuzzing (issue 7,
 # docs/reliability.md), all from ONE build, the asan preset: clang 14 with
 # -fsanitize=address,undefined -fno-sanitize-recover=undefined and
-# -Wall -Wextra -Wpedantic -Werror, every target of the tree plus the libFuzzer
-# binaries (CRUSHPROB_FUZZ=ON).
+# -Wall -Wextra -Wpedantic -Werror, every target the tests run plus the
+# libFuzzer binaries (CRUSHPROB_FUZZ=ON); the programs no test runs there (the
+# benchmarks, the figure programs) are compile-checked with -fsyntax-only
+# (CRUSHPROB_SYNTAX_ONLY_PROGRAMS=ON).
 #  1. configure and build it: the whole tree compiles warning-free under clang;
 #  2. ctest --preset asan: the tests under the sanitizers, minus the exclusions
 #     of the asan test preset (listed, with the reason, in docs/reliability.md);

@@ -11,12 +11,36 @@
 #include <boost/multiprecision/cpp_bin_float.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <functional>
 #include <string>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define CRUSHPROB_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CRUSHPROB_TEST_UNDER_ASAN 1
+#endif
+#endif
+#ifndef CRUSHPROB_TEST_UNDER_ASAN
+#define CRUSHPROB_TEST_UNDER_ASAN 0
+#endif
 
 namespace crushprob_test {
 
 using reference_real = boost::multiprecision::cpp_bin_float_50;
+
+/// Whether the test runs under AddressSanitizer (the asan preset: ASan + UBSan).
+inline constexpr bool under_sanitizers = CRUSHPROB_TEST_UNDER_ASAN != 0;
+
+/// Whether the k-th case of a loop runs: every case in the release tree, every
+/// fourth under the sanitizers. For the loops whose cost is 50-digit arithmetic
+/// (references, or the 50-digit model itself), which the sanitizers slow several
+/// times over (docs/reliability.md, *CI stage times*): under them the code under
+/// test still runs on a spread of cases, and the release stage runs them all.
+/// The caller draws the k-th case's random parameters before asking, so that the
+/// cases that run are the same ones in both trees.
+inline bool in_sanitizer_sample(std::size_t k) { return !under_sanitizers || k % 4 == 0; }
 
 inline double relative_difference(double value, const reference_real& reference) {
     const double ref = static_cast<double>(reference);

@@ -50,7 +50,9 @@ std::vector<double> table_points() {
 
 TEST(Erfcx, IsWithinOneEpsilonOfFiftyDigitsOverTheTable) {
     double worst = 0, worst_x = 0;
+    std::size_t k = 0;
     for (double x : table_points()) {
+        if (!crushprob_test::in_sanitizer_sample(k++)) continue;
         const double error = crushprob_test::relative_difference(crushprob::detail::erfcx_nonnegative(x), reference_erfcx(x));
         if (error > worst) {
             worst = error;
@@ -122,6 +124,7 @@ TEST(Erfcx, ExactSquareIsTheSquareToTwiceTheWorkingPrecision) {
 TEST(ErfcByErfcx, IsWithinThreeEpsilonOfFiftyDigits) {
     double worst = 0, worst_x = 0;
     for (int k = 0; k <= 30000; ++k) {
+        if (!crushprob_test::in_sanitizer_sample(std::size_t(k))) continue;
         const double x = -6 + 32.0 * k / 30000 + 1e-6 * (k % 11);
         const double error =
             crushprob_test::relative_difference(crushprob::detail::erfc_by_erfcx(x), boost::math::erfc(reference_real(x)));

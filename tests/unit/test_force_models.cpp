@@ -16,6 +16,7 @@
 #include <vector>
 
 using crushprob_test::log_difference;
+using crushprob_test::in_sanitizer_sample;
 using crushprob_test::reference_real;
 using crushprob_test::relative_difference;
 using crushprob_test::throws_naming;
@@ -130,7 +131,9 @@ TEST(ExponentialTail, PrintedEq2HasTailMassFoundIndependently) {
     EXPECT_NEAR(g.normalised().mass(), 1.0, 1e-14);
     EXPECT_EQ(g.domain_lower(), 2.0);
     const auto ref = at_reference(g);
+    std::size_t k = 0;
     for (double x : log_grid(1e-2, 1e7, 50)) {
+        if (!in_sanitizer_sample(k++)) continue;
         EXPECT_LT(log_difference(g.log_survival(x), ref.log_survival(reference_real(x))), 1e-15) << x;
         const reference_real numeric = integral_above([&](const reference_real& f) { return ref.pdf(f); }, reference_real(x));
         if (x < 1e4) {
@@ -166,11 +169,13 @@ TEST(TwoRegime, PrintedEq11HasTheConditionalMassesAndMeansFoundIndependently) {
 
 TEST(TwoRegime, SurvivalAndMeanEqualTheIntegralsOfThePdfAt50Digits) {
     const auto g = eq11<reference_real>();
+    std::size_t k = 0;
     for (double index : {0.0, 0.25, 0.8, 1.0}) {
         const reference_real i(index);
         const reference_real cut = g.break_point(i);
         auto pdf = [&](const reference_real& f) { return g.pdf(f, i); };
         for (double x : {0.0, 0.4, 1.0, 1.7, 3.0, 12.0}) {
+            if (!in_sanitizer_sample(k++)) continue;
             const reference_real numeric = integral_above(pdf, reference_real(x), cut);
             EXPECT_LT(static_cast<double>(abs(g.survival(reference_real(x), i) / numeric - 1)), 1e-28)
                 << "x = " << x << ", I = " << index;

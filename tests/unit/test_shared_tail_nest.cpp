@@ -28,6 +28,7 @@
 
 using crushprob_test::allocations;
 
+using crushprob_test::in_sanitizer_sample;
 using crushprob_test::reference_real;
 
 namespace {
@@ -193,10 +194,12 @@ TEST(SharedTailNest, StrengthIntegralAtOneRadiusMatchesTheAdaptivePathInFiftyDig
 }
 
 TEST(SharedTailNest, ErrorEstimateBoundsTheTrueErrorAgainstFiftyDigits) {
+    std::size_t k = 0;
     for (const auto& c : cases()) {
         const auto scene = c.make<double>();
         const auto scene50 = c.make<reference_real>();
         for (double f : {2.0, 40.0, 400.0}) {
+            if (!in_sanitizer_sample(k++)) continue;
             const auto ref = crush_probability(scene50, reference_real(f), options(reference_real("1e-18")));
             expect_honest(scene, ref.log_value, f, c.name);
         }
