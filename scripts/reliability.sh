@@ -9,15 +9,16 @@
 #  1. configure and build it: the whole tree compiles warning-free under clang;
 #  2. ctest --preset asan: the tests under the sanitizers, minus the exclusions
 #     of the asan test preset (listed, with the reason, in docs/reliability.md);
-#  3. each fuzz target for FUZZ_SECONDS (default 60) from its committed seed
-#     corpus (the corpus is only read; new inputs go to build/asan/fuzz/).
+#  3. the three fuzz targets side by side, each for FUZZ_SECONDS (default 90) of
+#     wall time from its committed seed corpus (the corpus is only read; new
+#     inputs go to build/asan/fuzz/).
 # Exits non-zero on a build failure, a failing test, a sanitizer report or a
 # fuzzer crash; a crash input is left as build/asan/fuzz/crash-<target>-*,
 # to be copied into tests/fuzz/regressions/<target>/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-fuzz_seconds=${FUZZ_SECONDS:-60}
+fuzz_seconds=${FUZZ_SECONDS:-90}
 stage_start=$SECONDS
 stage_done() { echo "== reliability: $1 took $((SECONDS - stage_start)) s"; stage_start=$SECONDS; }
 
@@ -32,28 +33,42 @@ stage_done "asan tests"
 
 fuzz_dir=build/asan/fuzz
 mkdir -p "$fuzz_dir"
-for target in scene_file scene_probability readers; do
+targets="scene_file scene_probability readers"
+# The three targets run side by side, each for FUZZ_SECONDS of wall time: on the
+# two cores of the CI machine that is two thirds of a core each, so the default
+# of 90 s gives each the 60 s of CPU it had when they ran one after another, in
+# half the wall time (-timeout, wall time too, is raised from 60 to 90 s alike).
+fuzz_one() {
+  local target=$1 corpus dict
   case $target in
     readers) corpus=tests/fuzz/corpus/readers; dict=tests/fuzz/readers.dict ;;
     *) corpus=tests/fuzz/corpus/scene_file; dict=tests/fuzz/scene.dict ;;
   esac
-  echo "== reliability: fuzz_$target for ${fuzz_seconds} s"
-  scratch=$fuzz_dir/corpus-$target
+  local scratch=$fuzz_dir/corpus-$target status=0
   mkdir -p "$scratch"
-  log=$fuzz_dir/$target.log
-  status=0
   ./build/asan/tests/fuzz/fuzz_$target \
-    -max_total_time="$fuzz_seconds" -timeout=60 -rss_limit_mb=4096 \
+    -max_total_time="$fuzz_seconds" -timeout=90 -rss_limit_mb=4096 \
     -dict="$dict" -print_final_stats=1 \
     -artifact_prefix="$fuzz_dir/crash-$target-" \
-    "$scratch" "$corpus" >"$log" 2>&1 || status=$?
+    "$scratch" "$corpus" >"$fuzz_dir/$target.log" 2>&1 || status=$?
+  echo "$status" >"$fuzz_dir/$target.status"
+}
+echo "== reliability: fuzz_{${targets// /,}} side by side for ${fuzz_seconds} s"
+for target in $targets; do fuzz_one "$target" & done
+wait
+failed=0
+for target in $targets; do
+  log=$fuzz_dir/$target.log
+  status=$(cat "$fuzz_dir/$target.status")
   # The run's size and outcome; the whole log stays in build/asan/fuzz/.
+  echo "-- fuzz_$target (exit $status)"
   grep -E "^(#[0-9]+[[:space:]]+(INITED|DONE)|stat::number_of_executed_units|Done )" "$log" || true
   if [ "$status" -ne 0 ]; then
     tail -n 60 "$log" >&2
     echo "fuzz_$target failed (exit $status): see $log and $fuzz_dir/crash-$target-*" >&2
-    exit 1
+    failed=1
   fi
-  stage_done "fuzz_$target"
 done
+[ "$failed" -eq 0 ] || exit 1
+stage_done "fuzzers"
 echo "== reliability: all passed"
