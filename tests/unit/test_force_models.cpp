@@ -133,8 +133,9 @@ TEST(ExponentialTail, PrintedEq2HasTailMassFoundIndependently) {
     const auto ref = at_reference(g);
     std::size_t k = 0;
     for (double x : log_grid(1e-2, 1e7, 50)) {
-        if (!in_sanitizer_sample(k++)) continue;
         EXPECT_LT(log_difference(g.log_survival(x), ref.log_survival(reference_real(x))), 1e-15) << x;
+        // The 50-digit quadrature is the cost; the double check above runs at every x.
+        if (!in_sanitizer_sample(k++)) continue;
         const reference_real numeric = integral_above([&](const reference_real& f) { return ref.pdf(f); }, reference_real(x));
         if (x < 1e4) {
             EXPECT_LT(static_cast<double>(abs(ref.survival(reference_real(x)) / numeric - 1)), 1e-30) << x;
