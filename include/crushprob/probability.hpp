@@ -613,6 +613,14 @@ private:
     }
 };
 
+/// Whether a Real can be asked for a tolerance below 1e-20: require_tolerance
+/// admits down to 4ε, which is 8.9e-16 for double and 4.3e-19 for the 64-bit
+/// long double, so only wider types (quad long double, multiprecision) can.
+template <class Real>
+constexpr bool admits_tolerance_below_1e20() {
+    return !std::numeric_limits<Real>::is_specialized || std::numeric_limits<Real>::digits > 64;
+}
+
 /// The Kronrod order a tolerance needs: 15 points per panel down to 1e-7, 31
 /// to 1e-20 (double's floor), 61 beyond (multiprecision references). Measured on
 /// the paper's scenes: below 1e-7 the 15-point panels split so often that the
@@ -621,11 +629,15 @@ private:
 /// fast_path_tolerance_floor and which measured it cheaper; only the orders
 /// chosen are instantiated then (with the general ones beside them, g++ inlined
 /// less of Eq. 15's integrand and its points at 1e-4 ran 5 % more instructions).
+/// The 61-point order is instantiated only for the types that can reach it: a
+/// third less code for double and long double to compile.
 template <unsigned Tight = 0, class Real, class Body>
 decltype(auto) with_kronrod_order(const Real& tolerance, Body&& body) {
     if (tolerance >= Real(1e-7)) return body(std::integral_constant<unsigned, 15>{});
     if constexpr (Tight != 0) {
         return body(std::integral_constant<unsigned, Tight>{});
+    } else if constexpr (!admits_tolerance_below_1e20<Real>()) {
+        return body(std::integral_constant<unsigned, 31>{});
     } else {
         if (tolerance >= Real(1e-20)) return body(std::integral_constant<unsigned, 31>{});
         return body(std::integral_constant<unsigned, 61>{});
