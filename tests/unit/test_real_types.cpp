@@ -3,7 +3,28 @@
 
 #include <crushprob/crushprob.hpp>
 
+#include <boost/multiprecision/cpp_bin_float.hpp>
+
 #include <gtest/gtest.h>
+
+#include <limits>
+
+// The 61-point Kronrod order is compiled only for the types whose tolerance floor
+// (4ε, require_tolerance) lies below the 1e-20 where with_kronrod_order turns to it;
+// a type left out wrongly would integrate its 50-digit references at 31 points.
+static_assert(!crushprob::detail::admits_tolerance_below_1e20<double>());
+static_assert(std::numeric_limits<long double>::digits > 64 ||
+              !crushprob::detail::admits_tolerance_below_1e20<long double>());
+static_assert(crushprob::detail::admits_tolerance_below_1e20<boost::multiprecision::cpp_bin_float_50>());
+static_assert(crushprob::detail::admits_tolerance_below_1e20<boost::multiprecision::cpp_bin_float_quad>());
+
+TEST(RealTypes, OnlyTypesAdmittingToleranceBelow1e20CompileThe61PointOrder) {
+    // The floor the gate relies on: 4ε of double and long double is above 1e-20.
+    EXPECT_GT(4 * std::numeric_limits<double>::epsilon(), 1e-20);
+    if (std::numeric_limits<long double>::digits <= 64) {
+        EXPECT_GT(4 * std::numeric_limits<long double>::epsilon(), 1e-20L);
+    }
+}
 
 TEST(RealTypes, LongDoubleAgreesWithDoubleOnThePaperScenes) {
     using L = long double;
