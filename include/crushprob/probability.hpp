@@ -616,9 +616,11 @@ private:
 /// Whether a Real can be asked for a tolerance below 1e-20: require_tolerance
 /// admits down to 4ε, which is 8.9e-16 for double and 4.3e-19 for the 64-bit
 /// long double, so only wider types (quad long double, multiprecision) can.
+/// digits10 ≤ 18 means ε = radix^(1 − digits) > 1e-19 in any radix (digits
+/// counts radix places: cpp_dec_float_50 has 50 decimal ones), so 4ε > 1e-20.
 template <class Real>
 constexpr bool admits_tolerance_below_1e20() {
-    return !std::numeric_limits<Real>::is_specialized || std::numeric_limits<Real>::digits > 64;
+    return !std::numeric_limits<Real>::is_specialized || std::numeric_limits<Real>::digits10 > 18;
 }
 
 /// The Kronrod order a tolerance needs: 15 points per panel down to 1e-7, 31
