@@ -32,6 +32,23 @@ add_library(crushprob_warnings INTERFACE)
 target_compile_options(crushprob_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${CRUSHPROB_WERROR}>:-Werror>)
 
+# The asan preset compiles at -O0: its compile time is two thirds of -O1's,
+# and most of its tests take well under a second either way. The targets
+# whose tests spend seconds computing take this flag after the build type's
+# own: the DEM kernel and the programs and tests that run it (its tests ran
+# 13 times longer at -O0), the unit tests of the 50-digit sweeps, and the
+# libFuzzer targets, whose executions per second are their coverage
+# (docs/reliability.md has the measurements). Empty: one flag for all.
+set(CRUSHPROB_COMPUTE_HEAVY_OPTIMIZATION "" CACHE STRING
+    "Optimisation flag of the targets whose tests spend their time computing (empty: the build type's own)")
+function(crushprob_compute_heavy)
+  if(CRUSHPROB_COMPUTE_HEAVY_OPTIMIZATION)
+    foreach(target IN LISTS ARGN)
+      target_compile_options(${target} PRIVATE ${CRUSHPROB_COMPUTE_HEAVY_OPTIMIZATION})
+    endforeach()
+  endif()
+endfunction()
+
 # A program no test runs under the sanitizers (the benchmarks, the figure
 # programs: the release stage runs them at -O3, and their parts, the DEM kernel,
 # the fits and the readers, have sanitized tests of their own) is, in the asan

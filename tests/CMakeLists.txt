@@ -10,24 +10,48 @@ find_package(nlohmann_json 3 REQUIRED)
 #    -O3: the tests build in half the time and run about 14 % longer (their
 #    time is in the 50-digit references, which -Og optimises as well). The examples
 #    and benchmarks, and the figure tests that run them, keep -O3; the asan
-#    preset builds the same tests at clang -O1 (docs/reliability.md).
+#    preset builds the same tests at clang -O0, and the ones below at -O1
+#    (docs/reliability.md).
 option(CRUSHPROB_TEST_PCH "Precompile the tests' third-party headers once" ON)
 set(CRUSHPROB_TEST_OPTIMIZATION "-Og" CACHE STRING
     "Optimisation flag of the test executables in Release builds (empty: the build type's own)")
-# The header's own target goes through the same function: a reused precompiled
-# header needs the flags it was built with.
+# The tests whose run time is computing (50-digit references, sweeps over
+# random scenes), seconds each: they take CRUSHPROB_COMPUTE_HEAVY_OPTIMIZATION
+# where it is set (the asan preset: -O1 for them, -O0 for the rest), with a
+# precompiled header of their own, since a reused one needs the flags it was
+# built with. Under ASan at -O0 each ran 3 to 5 times longer than at -O1.
+set(CRUSHPROB_COMPUTE_HEAVY_TESTS test_fast_paths test_shared_tail_nest test_force_models test_fit_force
+    test_bounded_gauss_legendre test_eq7_closed_form test_erfcx test_eq15_closed_form test_io_streaming_memory)
+set(CRUSHPROB_HEAVY_TEST_PCH OFF)
+if(CRUSHPROB_TEST_PCH AND CRUSHPROB_COMPUTE_HEAVY_OPTIMIZATION)
+  set(CRUSHPROB_HEAVY_TEST_PCH ON)
+endif()
+# The headers' own targets go through the same function.
 function(crushprob_test_target name)
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:${CRUSHPROB_TEST_OPTIMIZATION}>)
-  if(CRUSHPROB_TEST_PCH AND name STREQUAL "crushprob_test_pch")
-    target_precompile_headers(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/crushprob_test_pch.hpp)
+  set(pch crushprob_test_pch)
+  if(name IN_LIST CRUSHPROB_COMPUTE_HEAVY_TESTS OR name STREQUAL "crushprob_test_pch_heavy")
+    crushprob_compute_heavy(${name})
+    if(CRUSHPROB_HEAVY_TEST_PCH)
+      set(pch crushprob_test_pch_heavy)
+    endif()
+  endif()
+  if(CRUSHPROB_TEST_PCH AND name STREQUAL pch)
+    target_precompile_headers(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/crushprob_test_pch.hpp)
   elseif(CRUSHPROB_TEST_PCH)
-    target_precompile_headers(${name} REUSE_FROM crushprob_test_pch)
+    target_precompile_headers(${name} REUSE_FROM ${pch})
   endif()
 endfunction()
-add_library(crushprob_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/crushprob_test_pch.cpp)
-target_link_libraries(crushprob_test_pch PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest
-                      nlohmann_json::nlohmann_json)
-crushprob_test_target(crushprob_test_pch)
+set(pch_targets crushprob_test_pch)
+if(CRUSHPROB_HEAVY_TEST_PCH)
+  list(APPEND pch_targets crushprob_test_pch_heavy)
+endif()
+foreach(pch IN LISTS pch_targets)
+  add_library(${pch} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/crushprob_test_pch.cpp)
+  target_link_libraries(${pch} PRIVATE crushprob::crushprob crushprob_warnings GTest::gtest
+                        nlohmann_json::nlohmann_json)
+  crushprob_test_target(${pch})
+endforeach()
 
 # One GoogleTest executable per tests/unit/*.cpp, so a suite is added by adding a file.
 file(GLOB CRUSHPROB_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)

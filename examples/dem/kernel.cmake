@@ -20,6 +20,7 @@ if(NOT TARGET crushprob_dem_kernel)
   # sqrt inline without the errno branch (the kernel never reads errno; the
   # results are the same bits): -2 % instructions per step (docs/dem.md).
   target_compile_options(crushprob_dem_kernel PRIVATE -fno-math-errno)
+  crushprob_compute_heavy(crushprob_dem_kernel)
   # Never fuse a * b + c into one rounding (GCC's default in GNU mode
   # wherever FMA is available, e.g. with CRUSHPROB_DEM_NATIVE): the portable,
   # AVX2 and AVX-512 loops must give the same bits (docs/dem.md).

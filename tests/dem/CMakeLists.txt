@@ -10,6 +10,7 @@ add_executable(dem_tests
   test_strength.cpp
   test_crush_probability.cpp)
 target_link_libraries(dem_tests PRIVATE crushprob_dem_kernel crushprob_warnings GTest::gtest GTest::gtest_main)
+crushprob_compute_heavy(dem_tests)
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS dem)
 
 # The driver end to end (needs the examples, which define crushprob-dem).

@@ -30,6 +30,7 @@ foreach(target IN LISTS CRUSHPROB_FUZZ_TARGETS)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                            -fno-omit-frame-pointer -g)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    crushprob_compute_heavy(fuzz_${target})
     add_dependencies(crushprob_fuzz fuzz_${target})
     # Files, not directories: given a directory, libFuzzer would start fuzzing.
     file(GLOB inputs CONFIGURE_DEPENDS LIST_DIRECTORIES false ${corpus}/* ${regressions}/*)
@@ -40,6 +41,8 @@ foreach(target IN LISTS CRUSHPROB_FUZZ_TARGETS)
   else()
     add_executable(replay_${target} fuzz_${target}.cpp replay_main.cpp)
     target_link_libraries(replay_${target} PRIVATE crushprob::crushprob crushprob_warnings nlohmann_json::nlohmann_json)
+    # A test executable like the others: CRUSHPROB_TEST_OPTIMIZATION, not -O3, in Release.
+    target_compile_options(replay_${target} PRIVATE $<$<CONFIG:Release>:${CRUSHPROB_TEST_OPTIMIZATION}>)
     set(inputs ${corpus})
     if(EXISTS ${regressions})
       list(APPEND inputs ${regressions})
