@@ -19,7 +19,7 @@ set(CRUSHPROB_TEST_OPTIMIZATION "-Og" CACHE STRING
 # random scenes), seconds each: they take CRUSHPROB_COMPUTE_HEAVY_OPTIMIZATION
 # where it is set (the asan preset: -O1 for them, -O0 for the rest), with a
 # precompiled header of their own, since a reused one needs the flags it was
-# built with. Under ASan at -O0 each ran 3 to 5 times longer than at -O1.
+# built with. Under ASan at -O0 each ran 2.5 to 4.7 times longer than at -O1.
 set(CRUSHPROB_COMPUTE_HEAVY_TESTS test_fast_paths test_shared_tail_nest test_force_models test_fit_force
     test_bounded_gauss_legendre test_eq7_closed_form test_erfcx test_eq15_closed_form test_io_streaming_memory)
 set(CRUSHPROB_HEAVY_TEST_PCH OFF)
