@@ -26,9 +26,14 @@ set(CRUSHPROB_HEAVY_TEST_PCH OFF)
 if(CRUSHPROB_TEST_PCH AND CRUSHPROB_COMPUTE_HEAVY_OPTIMIZATION)
   set(CRUSHPROB_HEAVY_TEST_PCH ON)
 endif()
+# CRUSHPROB_TEST_OPTIMIZATION alone, for the test executables that take no
+# precompiled header (the DEM tests, the fuzz replays).
+function(crushprob_test_optimization name)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:${CRUSHPROB_TEST_OPTIMIZATION}>)
+endfunction()
 # The headers' own targets go through the same function.
 function(crushprob_test_target name)
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:${CRUSHPROB_TEST_OPTIMIZATION}>)
+  crushprob_test_optimization(${name})
   set(pch crushprob_test_pch)
   if(name IN_LIST CRUSHPROB_COMPUTE_HEAVY_TESTS OR name STREQUAL "crushprob_test_pch_heavy")
     crushprob_compute_heavy(${name})

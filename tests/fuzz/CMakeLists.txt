@@ -42,7 +42,7 @@ foreach(target IN LISTS CRUSHPROB_FUZZ_TARGETS)
     add_executable(replay_${target} fuzz_${target}.cpp replay_main.cpp)
     target_link_libraries(replay_${target} PRIVATE crushprob::crushprob crushprob_warnings nlohmann_json::nlohmann_json)
     # A test executable like the others: CRUSHPROB_TEST_OPTIMIZATION, not -O3, in Release.
-    target_compile_options(replay_${target} PRIVATE $<$<CONFIG:Release>:${CRUSHPROB_TEST_OPTIMIZATION}>)
+    crushprob_test_optimization(replay_${target})
     set(inputs ${corpus})
     if(EXISTS ${regressions})
       list(APPEND inputs ${regressions})
