@@ -1068,7 +1068,10 @@ void require_mean_force(const Real& mean_force) {
 /// `found` is false where the piece needs the adaptive quadrature.
 template <class Real>
 struct integrated_piece {
-    bool found = false, closed_form = false;
+    bool found = false;
+    /// Model evaluations made by the piece's method itself (a closed form: one),
+    /// beside those of the integrand it was given, which counts its own.
+    std::size_t evaluations = 0;
     Real value = 0, rounding = 0, error = 0;
 };
 
@@ -1132,6 +1135,39 @@ public:
         return bounded_quadrature(a, b, shift, static_cast<Real>(u_middle), exponential, f);
     }
 
+    /// The whole size integral ∫_0^1 S dI where every piece between `cuts` has a
+    /// method above, at the integrand's own scale: S is at most the mass, about
+    /// one, below the break, and a closed form in log space above it, so no end
+    /// values are needed to scale it, as the generic composition takes them.
+    /// `log_value` is −∞ where a piece has no method or a value leaves the normal
+    /// numbers (the caller then takes the scaled composition); `evaluations`
+    /// counts the closed forms, and `unscaled` (S at I, shift 0) its own.
+    template <class F>
+    log_integral<Real> integrate_unscaled(const index_cuts<Real>& cuts, F& unscaled) const {
+        using std::log;
+        log_integral<Real> out;
+        Real sum = 0, error = 0, rounding = integrand_rounding(Real(0), Real(0));
+        Real a = 0;
+        for (std::size_t k = 0; k <= cuts.count; ++k) {
+            const Real b = k < cuts.count ? cuts.at[k] : Real(1);
+            if (b > a) {
+                const integrated_piece<Real> piece = (*this)(a, b, Real(0), unscaled);
+                if (!piece.found) return out;
+                sum += piece.value;
+                error += piece.error;
+                rounding = std::max(rounding, piece.rounding);
+                out.evaluations += piece.evaluations;
+            }
+            a = b;
+        }
+        if (!(sum >= safe_log_threshold<Real>()) || !(boost::math::isfinite)(sum)) return out;
+        out.value = sum;
+        out.log_value = log(sum);
+        out.rel_error = error / sum;
+        out.rounding = rounding;
+        return out;
+    }
+
 private:
     /// u at radius index I, in the working precision: x = k (ρ + I)².
     working_precision_t<Real> u_at(const Real& index) const {
@@ -1168,11 +1204,16 @@ private:
             bracket = static_cast<Real>(boost::math::erf(static_cast<Real>(root * from_b)) +
                                         boost::math::erf(static_cast<Real>(-root * from_a)));
         }
-        const Real value =
-            static_cast<Real>(exp(static_cast<Real>(W(terms_.log_tail_factor) + exponent - W(shift)))) *
-            half_root_pi_over_root * bracket;
+        // e^{argument} from the argument rounded to Real, its rounding taken back to
+        // first order: unscaled (integrate_unscaled) the argument reaches hundreds,
+        // and its rounding alone would cost ε|argument| relative.
+        const W argument = W(terms_.log_tail_factor) + exponent - W(shift);
+        const Real rounded_argument = static_cast<Real>(argument);
+        const Real value = static_cast<Real>(exp(rounded_argument)) *
+                           (1 + static_cast<Real>(argument - W(rounded_argument))) * half_root_pi_over_root * bracket;
         if (!(value >= safe_log_threshold<Real>()) || !(boost::math::isfinite)(value)) return out;
-        out.found = out.closed_form = true;
+        out.found = true;
+        out.evaluations = 1;
         out.value = value;
         // The exponential's argument carries ε of its terms; erfcx and erf a few ε.
         out.rounding = 4 * boost::math::tools::epsilon<Real>() *
@@ -1218,7 +1259,20 @@ private:
         };
         const gauss_legendre_choice<Real> choice = choose_gauss_legendre_order(Real(0), log_target, log_sup);
         if (choice.order == 0) return out;
-        out.value = gauss_legendre(choice.order, f, a, b);
+        if (!exponential && shift == 0 && terms_.one_erfc) {
+            // At the integrand's own scale (integrate_unscaled) the node's S is
+            // G_w (erfc z − erfc z_b) + T of u(I) directly: the generic integrand's
+            // radius, Φ(R)/F̄ and rebinding to the index are not needed for u.
+            auto survival = [&](const Real& index) {
+                const Real u = static_cast<Real>(u_at(index));
+                return terms_.gauss_weight * (fast_erfc(Real((u - terms_.mu) * terms_.inverse_width)) - terms_.erfc_break) +
+                       terms_.tail_mass;
+            };
+            out.value = gauss_legendre(choice.order, survival, a, b);
+            out.evaluations = choice.order;
+        } else {
+            out.value = gauss_legendre(choice.order, f, a, b);
+        }
         if (!(out.value > 0) || !(boost::math::isfinite)(out.value)) return {};
         using std::exp;
         out.found = true;
@@ -1527,13 +1581,21 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                     if (tolerance >= fast_path_tolerance_floor<Real>()) {
                         const two_regime_index_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force,
                                                                  tolerance);
+                        auto unscaled = [&](const Real& index) {
+                            return scaled_integrand(index, Real(0), Real(1));
+                        };
+                        const auto direct = piece.integrate_unscaled(cuts, unscaled);
+                        if (direct.log_value > -inf) {
+                            evaluations += direct.evaluations;
+                            return direct;
+                        }
                         // Where a piece is left to the adaptive quadrature (no order of the
                         // bounded rule meets the tolerance), one 21-point panel where the
                         // general choice takes 31.
                         return integrate_over_index<21>(log_integrand, scaled_integrand, cuts, tolerance,
                                                         [&](const Real& a, const Real& b, const Real& shift, auto& f) {
                                                             const auto integrated = piece(a, b, shift, f);
-                                                            evaluations += integrated.closed_form;
+                                                            evaluations += integrated.evaluations;
                                                             return integrated;
                                                         });
                     }

@@ -54,8 +54,9 @@ const eq15_parameters paper{0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9, 40e6, 1e-
 
 TEST(Eq15ClosedForm, ThePaperSceneAgreesWithFiftyDigitQuadratureAtEveryTolerance) {
     // Below F̄ ≈ 135 N every grain is in the exponential regime: the whole size
-    // integral is one closed-form piece (3 evaluations: its two ends for the scale
-    // and the piece), where the quadrature spent 34–64.
+    // integral is one closed-form piece (1 evaluation; the quadrature spent 34–64),
+    // at the integrand's own scale, whose exponential's argument reaches −58 at
+    // 10 N: rounded to double it alone would cost P ε|argument|, 1.7e-15 there.
     const auto scene = scene_of<double>(paper);
     for (double fbar = 10; fbar <= 300; fbar += 10) {
         const reference_real reference = quadrature_log_probability(paper, fbar);
@@ -66,14 +67,21 @@ TEST(Eq15ClosedForm, ThePaperSceneAgreesWithFiftyDigitQuadratureAtEveryTolerance
             EXPECT_LE(error, tolerance) << "F = " << fbar << " tol " << tolerance;
             if (fbar <= 130) {
                 // No quadrature left: rounding only, at any tolerance.
-                EXPECT_LE(r.evaluations, 3u) << "F = " << fbar;
+                EXPECT_EQ(r.evaluations, 1u) << "F = " << fbar;
+                // ln P is itself rounded to ε|ln P| (up to 1e-15 here); P is not.
                 EXPECT_LE(error, 2e-15) << "F = " << fbar << " tol " << tolerance;
+                EXPECT_LE(crushprob_test::relative_difference(r.value, exp(reference)), 1e-15)
+                    << "F = " << fbar << " tol " << tolerance;
             } else {
                 // The Gaussian-regime piece by Gauss–Legendre of the order its a priori
-                // bound picks, beside the ends and the closed form: 6–12 evaluations
-                // at 1e-4, 9–24 at 1e-12 (on the adaptive 21-point panels it took
-                // 12 and 26, and 34 and 48 above 250 N).
-                EXPECT_LE(r.evaluations, 24u) << "F = " << fbar << " tol " << tolerance;
+                // bound picks, beside the closed form: 4–10 evaluations at 1e-4, 7–22
+                // at 1e-12 (on the adaptive 21-point panels it took 12 and 26, and 34
+                // and 48 above 250 N).
+                EXPECT_LE(r.evaluations, 22u) << "F = " << fbar << " tol " << tolerance;
+                if (tolerance < 1e-9) {
+                    EXPECT_LE(crushprob_test::relative_difference(r.value, exp(reference)), 1e-15)
+                        << "F = " << fbar << " tol " << tolerance;
+                }
             }
         }
     }
@@ -112,7 +120,8 @@ TEST(Eq15ClosedForm, PiecesAgreeWithFiftyDigitQuadratureOnEitherSideOfTheVertexA
                 // Gauss–Legendre rule, which meets the tolerance, not rounding
                 // (at 1e-12, 1e-13 all the same).
                 EXPECT_LE(error, tolerance < 1e-9 ? 1e-13 : tolerance) << "trial " << trial << " F = " << fbar << " tol " << tolerance;
-                answered += r.evaluations <= 3;
+                // One piece (u_break is below every u: no cut), so a closed form is 1 evaluation.
+                answered += r.evaluations == 1;
                 evaluations += 1;
             }
         }
@@ -167,7 +176,7 @@ TEST(Eq15ClosedForm, AVertexInsideTheRangeIsOnePieceOfErfs) {
     const reference_real reference = quadrature_log_probability(p, fbar);
     for (double tolerance : {1e-4, 1e-12}) {
         const auto r = crushprob::crush_probability(scene_of<double>(p), fbar, options(tolerance));
-        EXPECT_LE(r.evaluations, 3u);
+        EXPECT_EQ(r.evaluations, 1u);
         // The exponent's terms are about 43 (B2 sin θ ρ): their rounding in the
         // double model's constants (sin θ, cos θ) is 43ε, 1e-14.
         EXPECT_LE(true_error(r, reference), 1e-14) << tolerance;
