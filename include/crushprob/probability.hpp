@@ -1262,9 +1262,14 @@ private:
         if (!exponential && shift == 0 && terms_.one_erfc) {
             // At the integrand's own scale (integrate_unscaled) the node's S is
             // G_w (erfc z − erfc z_b) + T of u(I) directly: the generic integrand's
-            // radius, Φ(R)/F̄ and rebinding to the index are not needed for u.
+            // radius, Φ(R)/F̄ and rebinding to the index are not needed for u. In
+            // Real, as the generic integrand forms it: in long double the paper's grid
+            // took 7 % (1e-4) to 15 % (1e-12) more time, for a largest error of 3.2e-16
+            // instead of 4.6e-16.
+            const Real rho = static_cast<Real>(rho_);
             auto survival = [&](const Real& index) {
-                const Real u = static_cast<Real>(u_at(index));
+                const Real j = rho + index;
+                const Real u = K * j * j + index * terms_.sin_theta;
                 return terms_.gauss_weight * (fast_erfc(Real((u - terms_.mu) * terms_.inverse_width)) - terms_.erfc_break) +
                        terms_.tail_mass;
             };
