@@ -1141,7 +1141,8 @@ public:
     /// values are needed to scale it, as the generic composition takes them.
     /// `log_value` is −∞ where a piece has no method or a value leaves the normal
     /// numbers (the caller then takes the scaled composition); `evaluations`
-    /// counts the closed forms, and `unscaled` (S at I, shift 0) its own.
+    /// counts those the pieces' methods made, up to where it gave up, and
+    /// `unscaled` (S at I, shift 0) counts its own.
     template <class F>
     log_integral<Real> integrate_unscaled(const index_cuts<Real>& cuts, F& unscaled) const {
         using std::log;
@@ -1152,11 +1153,11 @@ public:
             const Real b = k < cuts.count ? cuts.at[k] : Real(1);
             if (b > a) {
                 const integrated_piece<Real> piece = (*this)(a, b, Real(0), unscaled);
+                out.evaluations += piece.evaluations;
                 if (!piece.found) return out;
                 sum += piece.value;
                 error += piece.error;
                 rounding = std::max(rounding, piece.rounding);
-                out.evaluations += piece.evaluations;
             }
             a = b;
         }
@@ -1278,7 +1279,11 @@ private:
         } else {
             out.value = gauss_legendre(choice.order, f, a, b);
         }
-        if (!(out.value > 0) || !(boost::math::isfinite)(out.value)) return {};
+        if (!(out.value > 0) || !(boost::math::isfinite)(out.value)) {
+            integrated_piece<Real> failed;
+            failed.evaluations = out.evaluations;
+            return failed;
+        }
         using std::exp;
         out.found = true;
         out.error = half * exp(choice.log_bound);
@@ -1590,10 +1595,8 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                             return scaled_integrand(index, Real(0), Real(1));
                         };
                         const auto direct = piece.integrate_unscaled(cuts, unscaled);
-                        if (direct.log_value > -inf) {
-                            evaluations += direct.evaluations;
-                            return direct;
-                        }
+                        evaluations += direct.evaluations;
+                        if (direct.log_value > -inf) return direct;
                         // Where a piece is left to the adaptive quadrature (no order of the
                         // bounded rule meets the tolerance), one 21-point panel where the
                         // general choice takes 31.
