@@ -387,8 +387,7 @@ struct force_at<two_regime_force<Real>, Real> : bound_force<two_regime_force<Rea
         using std::exp;
         const Real u = (x > 0 ? x : Real(0)) * terms.cos_theta + u0;
         if (u < terms.u_break && terms.one_erfc && inverse_scale > 0)
-            return (terms.gauss_weight * (fast_erfc(Real((u - terms.mu) * terms.inverse_width)) - terms.erfc_break) +
-                    terms.tail_mass) * norm * inverse_scale;
+            return terms.one_erfc_survival(u) * norm * inverse_scale;
         const Real v = terms.log_survival(u) - log_norm;
         return v == -std::numeric_limits<Real>::infinity() ? Real(0) : Real(exp(v - shift));
     }
@@ -1119,6 +1118,7 @@ public:
                   (boost::math::isnormal)(static_cast<Real>(curvature_)) &&
                   (boost::math::isfinite)(static_cast<Real>(vertex_)) && (boost::math::isfinite)(static_cast<Real>(k));
         k_ = k;
+        u_curvature_ = static_cast<Real>(k * W(terms_.cos_theta));
     }
 
     template <class F>
@@ -1141,12 +1141,14 @@ public:
     /// values are needed to scale it, as the generic composition takes them.
     /// `log_value` is −∞ where a piece has no method or a value leaves the normal
     /// numbers (the caller then takes the scaled composition); `evaluations`
-    /// counts those the pieces' methods made, up to where it gave up, and
-    /// `unscaled` (S at I, shift 0) counts its own.
-    template <class F>
-    log_integral<Real> integrate_unscaled(const index_cuts<Real>& cuts, F& unscaled) const {
+    /// counts the closed forms and nodes spent, up to where it gave up.
+    log_integral<Real> integrate_unscaled(const index_cuts<Real>& cuts) const {
         using std::log;
         log_integral<Real> out;
+        auto unscaled = [&](const Real& index) {
+            ++out.evaluations;
+            return survival_at(index);
+        };
         Real sum = 0, error = 0, rounding = integrand_rounding(Real(0), Real(0));
         Real a = 0;
         for (std::size_t k = 0; k <= cuts.count; ++k) {
@@ -1170,6 +1172,19 @@ public:
     }
 
 private:
+    /// S(x(I) | I) itself, of u(I) = K (ρ + I)² + I sin θ, the nodes' integrand at
+    /// the integrand's own scale: the generic one's radius, Φ(R)/F̄ and rebinding
+    /// to the index are not needed for u. In Real, as the generic integrand forms
+    /// it: in long double the paper's grid took 7 % (1e-4) to 15 % (1e-12) more
+    /// time, for a largest error of 3.2e-16 instead of 4.6e-16.
+    Real survival_at(const Real& index) const {
+        using std::exp;
+        const Real j = static_cast<Real>(rho_) + index;
+        const Real u = u_curvature_ * j * j + index * terms_.sin_theta;
+        if (u < terms_.u_break && terms_.one_erfc) return terms_.one_erfc_survival(u);
+        return exp(terms_.log_survival(u));
+    }
+
     /// u at radius index I, in the working precision: x = k (ρ + I)².
     working_precision_t<Real> u_at(const Real& index) const {
         using W = working_precision_t<Real>;
@@ -1232,10 +1247,9 @@ private:
         integrated_piece<Real> out;
         // u(m + h t) = c0 + c1 t + c2 t², from u = K J² + I sin θ, J = ρ + I, K = k cos θ.
         const Real middle = (a + b) / 2, half = (b - a) / 2;
-        const Real K = static_cast<Real>(k_ * working_precision_t<Real>(terms_.cos_theta));
         const Real j0 = static_cast<Real>(rho_ + working_precision_t<Real>(middle));
-        const Real c0 = u_middle, c1 = half * (2 * K * j0 + terms_.sin_theta),
-                   c2 = K * half * half;
+        const Real c0 = u_middle, c1 = half * (2 * u_curvature_ * j0 + terms_.sin_theta),
+                   c2 = u_curvature_ * half * half;
         Real log_least;
         if (exponential) {
             const Real u_largest = c0 + (c1 < 0 ? -c1 : c1) + c2;
@@ -1260,30 +1274,8 @@ private:
         };
         const gauss_legendre_choice<Real> choice = choose_gauss_legendre_order(Real(0), log_target, log_sup);
         if (choice.order == 0) return out;
-        if (!exponential && shift == 0 && terms_.one_erfc) {
-            // At the integrand's own scale (integrate_unscaled) the node's S is
-            // G_w (erfc z − erfc z_b) + T of u(I) directly: the generic integrand's
-            // radius, Φ(R)/F̄ and rebinding to the index are not needed for u. In
-            // Real, as the generic integrand forms it: in long double the paper's grid
-            // took 7 % (1e-4) to 15 % (1e-12) more time, for a largest error of 3.2e-16
-            // instead of 4.6e-16.
-            const Real rho = static_cast<Real>(rho_);
-            auto survival = [&](const Real& index) {
-                const Real j = rho + index;
-                const Real u = K * j * j + index * terms_.sin_theta;
-                return terms_.gauss_weight * (fast_erfc(Real((u - terms_.mu) * terms_.inverse_width)) - terms_.erfc_break) +
-                       terms_.tail_mass;
-            };
-            out.value = gauss_legendre(choice.order, survival, a, b);
-            out.evaluations = choice.order;
-        } else {
-            out.value = gauss_legendre(choice.order, f, a, b);
-        }
-        if (!(out.value > 0) || !(boost::math::isfinite)(out.value)) {
-            integrated_piece<Real> failed;
-            failed.evaluations = out.evaluations;
-            return failed;
-        }
+        out.value = gauss_legendre(choice.order, f, a, b);
+        if (!(out.value > 0) || !(boost::math::isfinite)(out.value)) return {};
         using std::exp;
         out.found = true;
         out.error = half * exp(choice.log_bound);
@@ -1293,6 +1285,7 @@ private:
     const two_regime_terms<Real>& terms_;
     bool usable_ = false;
     working_precision_t<Real> rho_ = 0, k_ = 0, curvature_ = 1, slope_ = 0, vertex_ = 0;
+    Real u_curvature_ = 0;  // K = k cos θ, u's coefficient of J²
     Real tolerance_;
     mutable Real log_tolerance_ = std::numeric_limits<Real>::quiet_NaN();
 };
@@ -1591,10 +1584,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                     if (tolerance >= fast_path_tolerance_floor<Real>()) {
                         const two_regime_index_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force,
                                                                  tolerance);
-                        auto unscaled = [&](const Real& index) {
-                            return scaled_integrand(index, Real(0), Real(1));
-                        };
-                        const auto direct = piece.integrate_unscaled(cuts, unscaled);
+                        const auto direct = piece.integrate_unscaled(cuts);
                         evaluations += direct.evaluations;
                         if (direct.log_value > -inf) return direct;
                         // Where a piece is left to the adaptive quadrature (no order of the

@@ -101,11 +101,17 @@ struct two_regime_terms {
         return exp(Real(working(log_a2) + exponent));
     }
 
+    /// The unnormalised survival below the break where `one_erfc` holds:
+    /// G_w (erfc z − erfc z_b) + T itself.
+    Real one_erfc_survival(const Real& u) const {
+        return gauss_weight * (fast_erfc(Real((u - mu) * inverse_width)) - erfc_break) + tail_mass;
+    }
+
     /// ln ∫_u^∞ G dv / cos θ, the unnormalised survival as a function of u.
     Real log_survival(const Real& u) const {
         using std::log;
         if (u >= u_break) return log_tail_factor + B2 * u;
-        if (one_erfc) return log(gauss_weight * (fast_erfc(Real((u - mu) * inverse_width)) - erfc_break) + tail_mass);
+        if (one_erfc) return log(one_erfc_survival(u));
         // ∫_u^{u_b} A1/(σ√2π) e^{-(v−μ)²/2σ²} dv / cos θ = A1/(2 cos θ) [erfc(z) − erfc(z_b)].
         // z by division here: 1/(σ√2) may overflow where (u − μ)/(σ√2) does not.
         const Real root2 = boost::math::constants::root_two<Real>();
