@@ -959,6 +959,18 @@ struct index_cuts {
         std::sort(at.begin(), at.begin() + count);
         count = static_cast<std::size_t>(std::unique(at.begin(), at.begin() + count) - at.begin());
     }
+    /// Calls `piece(a, b)` for each non-empty piece [a, b] of [0, 1] between the
+    /// (sorted) cuts, in order, until it returns false; whether all were visited.
+    template <class F>
+    bool for_each_piece(F&& piece) const {
+        Real a = 0;
+        for (std::size_t k = 0; k <= count; ++k) {
+            const Real b = k < count ? at[k] : Real(1);
+            if (b > a && !piece(a, b)) return false;
+            a = b;
+        }
+        return true;
+    }
 };
 
 /// Adds the real roots of a I² + b I + c in (0, 1), by the form of the quadratic
@@ -1150,20 +1162,16 @@ public:
             return survival_at(index);
         };
         Real sum = 0, error = 0, rounding = integrand_rounding(Real(0), Real(0));
-        Real a = 0;
-        for (std::size_t k = 0; k <= cuts.count; ++k) {
-            const Real b = k < cuts.count ? cuts.at[k] : Real(1);
-            if (b > a) {
-                const integrated_piece<Real> piece = (*this)(a, b, Real(0), unscaled);
-                out.evaluations += piece.evaluations;
-                if (!piece.found) return out;
-                sum += piece.value;
-                error += piece.error;
-                rounding = std::max(rounding, piece.rounding);
-            }
-            a = b;
-        }
-        if (!(sum >= safe_log_threshold<Real>()) || !(boost::math::isfinite)(sum)) return out;
+        const bool every_piece = cuts.for_each_piece([&](const Real& a, const Real& b) {
+            const integrated_piece<Real> piece = (*this)(a, b, Real(0), unscaled);
+            out.evaluations += piece.evaluations;
+            if (!piece.found) return false;
+            sum += piece.value;
+            error += piece.error;
+            rounding = std::max(rounding, piece.rounding);
+            return true;
+        });
+        if (!every_piece || !(sum >= safe_log_threshold<Real>()) || !(boost::math::isfinite)(sum)) return out;
         out.value = sum;
         out.log_value = log(sum);
         out.rel_error = error / sum;
@@ -1315,17 +1323,15 @@ log_integral<Real> integrate_over_index_with(LogF&& log_f, ScaledF&& scaled_f, c
     const Real inverse_scale = scale >= safe_log_threshold<Real>() && (boost::math::isfinite)(scale) ? scale : Real(0);
     auto f = [&](const Real& x) { return scaled_f(x, shift, inverse_scale); };
     panel_set<Real, N> panels;
-    Real a = 0;
     auto no_bound = [](const Real&) { return Real(-1); };
     Real piece_sum = 0, piece_rounding = 0, piece_error = 0;
-    for (std::size_t k = 0; k <= cuts.count; ++k) {
-        const Real b = k < cuts.count ? cuts.at[k] : Real(1);
-        const integrated_piece<Real> piece = b > a ? integrate_piece(a, b, shift, f) : integrated_piece<Real>{};
+    cuts.for_each_piece([&](const Real& a, const Real& b) {
+        const integrated_piece<Real> piece = integrate_piece(a, b, shift, f);
         if (piece.found) {
             piece_sum += piece.value;
             piece_rounding = std::max(piece_rounding, piece.rounding);
             piece_error += piece.error;
-        } else if (b > a) {
+        } else {
             // Over the whole range the ends fall by under 8 e-folds: one panel, no
             // grading, and no difference quotient to pay for (for Eq. 13 each
             // evaluation here is a strength integral).
@@ -1333,8 +1339,8 @@ log_integral<Real> integrate_over_index_with(LogF&& log_f, ScaledF&& scaled_f, c
             const Real first = flat ? Real(1) : Real(N == 7 ? 2 : N == 15 ? 4 : 8) * decay_length(log_f, a, b, Real(b - a));
             add_graded(panels, f, a, b, first, Real(0), tolerance, no_bound);
         }
-        a = b;
-    }
+        return true;
+    });
     panels.refine(f, tolerance, piece_sum, piece_error);
     const Real sum = panels.value() + piece_sum;
     if (!(sum > 0)) return out;
@@ -1499,12 +1505,10 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
         return density * adaptive.value;
     };
     panel_set<Real, NOuter> panels;
-    Real a = 0;
-    for (std::size_t k = 0; k <= cuts.count; ++k) {
-        const Real b = k < cuts.count ? cuts.at[k] : Real(1);
+    cuts.for_each_piece([&](const Real& a, const Real& b) {
         panels.add(integrand, a, b);
-        a = b;
-    }
+        return true;
+    });
     panels.refine(integrand, Real(tolerance / 2));
     const Real sum = panels.value();
     if (!in_range || !(sum >= safe_log_threshold<Real>()) || !(boost::math::isfinite)(sum)) return false;
