@@ -505,3 +505,45 @@ TEST(Regressions, ForceSurvivalsStayFiniteInLogSpace) {
     EXPECT_TRUE(std::isfinite(slow.log_survival(2.0, 0.5)));
     EXPECT_NEAR(slow.log_survival(2.0, 0.5), std::log(20.3) + 308 * std::log(10.0) - std::log(std::cos(41.6 * boost::math::constants::pi<double>() / 180)), 1e-9);
 }
+
+TEST(Regressions, IncompleteGammaRatioConvergesAtTheTopOfDoubleRange) {
+    // Found by fuzz_scene_file: Eq. 1 with c·a = 1.797e308 threw "continued
+    // fraction ... did not converge for s = 1": past z ≈ 1e292 the fraction's
+    // reciprocal 1/b is subnormal and its ratios never came within ε of 1. The
+    // reference is the same function in 50 digits, whose exponent range keeps
+    // these z ordinary numbers.
+    const double top = 1.79736913486231573e308;
+    struct point {
+        double s, z;
+    };
+    for (const point p : {point{1, top}, point{2.5, 1e308}, point{1, 2e292}, point{54, dbl_max}, point{1e300, 1.7e308},
+                          point{1e307, 1.7e308}, point{0.5, 1e300}, point{3, 1e250}}) {
+        const double value = crushprob::log_upper_incomplete_gamma_ratio(p.s, p.z);
+        const reference_real reference =
+            crushprob::log_upper_incomplete_gamma_ratio(reference_real(p.s), reference_real(p.z));
+        // The ratio is a number near 1; its log is computed to a few ε absolutely.
+        EXPECT_LE(std::abs(value - static_cast<double>(reference)), 4 * DBL_EPSILON * (1 + std::abs(value)))
+            << "s = " << p.s << ", z = " << p.z << ": " << value << " against " << static_cast<double>(reference);
+        const double log_gamma = crushprob::log_upper_incomplete_gamma(p.s, p.z);
+        const reference_real log_gamma_reference = crushprob::log_upper_incomplete_gamma(reference_real(p.s), reference_real(p.z));
+        // ln Γ(1e307, 1.7e308) ≈ 6.9e309 is itself beyond double.
+        if (std::isinf(static_cast<double>(log_gamma_reference)))
+            EXPECT_EQ(log_gamma, static_cast<double>(log_gamma_reference)) << "s = " << p.s << ", z = " << p.z;
+        else
+            EXPECT_LE(std::abs(log_gamma / static_cast<double>(log_gamma_reference) - 1), 4 * DBL_EPSILON)
+                << "s = " << p.s << ", z = " << p.z;
+    }
+    // s = 1: Γ(1, z) = e^{-z} exactly, a ratio of 1.
+    EXPECT_EQ(crushprob::log_upper_incomplete_gamma_ratio(1.0, top), 0.0);
+}
+
+TEST(Regressions, NormalisingAMassBeyondThePrecisionIsRejectedNamingD) {
+    // The same fuzzed scene: ln(mass) = 1e308 cancels d = −1e308 and leaves
+    // nothing of ln c, so the "normalised" copy had mass e^{−19}.
+    const crushprob::power_exponential_force<double> extreme(1e300, 0, 1.79736913486231573e08, -1e308);
+    EXPECT_TRUE(crushprob_test::throws_naming<crushprob::invalid_parameter>([&] { (void)extreme.normalised(); },
+                                                                            {"power_exponential_force", "'d'", "-1e+308"}));
+    // Where the cancellation is ordinary the copy has mass one to a few ε.
+    const crushprob::power_exponential_force<double> large_d(2.6, 53, 15, -1e4);
+    EXPECT_NEAR(large_d.normalised().log_survival(0.0), 0.0, 1e-11);
+}

@@ -127,21 +127,39 @@ Real safe_log_threshold() {
     return boost::math::tools::min_value<Real>() / boost::math::tools::epsilon<Real>();
 }
 
-/// ln(Γ(s, z) e^z z^{-s}) by its continued fraction (modified Lentz).
-/// Converges quickly for z > s + 1, which holds wherever Γ(s, z) underflows.
+/// ln(Γ(s, z) e^z z^{1-s}), the ratio of log_upper_incomplete_gamma_ratio, by
+/// the continued fraction of Γ(s, z) e^z z^{-s} (modified Lentz) times z. The
+/// product is formed before the log, which is then that of a number near 1: the
+/// log of the fraction alone is near −ln z and adding ln z back would cost
+/// |ln z| ε absolutely. Converges quickly for z > s + 1, which holds wherever
+/// Γ(s, z) underflows.
 template <class Real>
-Real log_scaled_upper_gamma_continued_fraction(const Real& s, const Real& z) {
+Real log_upper_gamma_ratio_continued_fraction(const Real& s, const Real& z) {
     using std::abs;
+    using std::frexp;
+    using std::ldexp;
     using std::log;
     const Real eps = boost::math::tools::epsilon<Real>();
     const Real tiny = boost::math::tools::min_value<Real>() / eps;
-    Real b = z + 1 - s;
+    // Past 1/tiny the reciprocal 1/b would be subnormal: the ratios d·c then
+    // never come within ε of 1 and the fraction "does not converge" (z = 1.8e308
+    // from a fuzzed scene). The equivalence transformation b_i → b_i/λ,
+    // a_i → a_i/λ² keeps every term in range and multiplies the value by λ; a
+    // power of two near √z makes the scaling exact.
+    Real scale = 1;
+    if (z > 1 / tiny) {
+        int exponent = 0;
+        (void)frexp(z, &exponent);
+        scale = ldexp(Real(1), exponent / 2);
+    }
+    Real b = (z + 1 - s) / scale;
+    const Real step = 2 / scale;
     Real c = 1 / tiny;
     Real d = 1 / b;
     Real h = d;
     for (int i = 1; i < 100000; ++i) {
-        const Real an = -Real(i) * (Real(i) - s);
-        b += 2;
+        const Real an = -(Real(i) / scale) * ((Real(i) - s) / scale);
+        b += step;
         d = an * d + b;
         if (abs(d) < tiny) d = tiny;
         c = b + an / c;
@@ -149,7 +167,7 @@ Real log_scaled_upper_gamma_continued_fraction(const Real& s, const Real& z) {
         d = 1 / d;
         const Real delta = d * c;
         h *= delta;
-        if (abs(delta - 1) <= eps) return log(h);
+        if (abs(delta - 1) <= eps) return log(h * (z / scale));
     }
     throw computation_error("crushprob: continued fraction of the incomplete gamma function "
                             "did not converge for s = " +
@@ -172,7 +190,7 @@ Real log_upper_incomplete_gamma(const Real& s, const Real& z) {
     if (z > s + 1) {
         const Real q = boost::math::gamma_q(s, z);
         if (q >= detail::safe_log_threshold<Real>()) return log(q) + boost::math::lgamma(s);
-        return -z + s * log(z) + detail::log_scaled_upper_gamma_continued_fraction(s, z);
+        return -z + (s - 1) * log(z) + detail::log_upper_gamma_ratio_continued_fraction(s, z);
     }
     return log(boost::math::gamma_q(s, z)) + boost::math::lgamma(s);
 }
@@ -190,7 +208,7 @@ Real log_upper_incomplete_gamma_ratio(const Real& s, const Real& z) {
     const Real q = boost::math::gamma_q(s, z);
     const Real density = boost::math::gamma_p_derivative(s, z);
     if (q >= threshold && density >= threshold) return log(q) - log(density);
-    if (z > s + 1) return log(z) + detail::log_scaled_upper_gamma_continued_fraction(s, z);
+    if (z > s + 1) return detail::log_upper_gamma_ratio_continued_fraction(s, z);
     return log(q) - ((s - 1) * log(z) - z - boost::math::lgamma(s));
 }
 

@@ -111,9 +111,23 @@ public:
     /// of at most 63 (serves() false otherwise): Eq. 7's strength 1/√Φ makes it of
     /// Eq. 1, and its coefficients are formed once, here.
     const detail::excess_moment_polynomial<Real>& root_excess_moment() const { return root_moment_; }
-    /// A copy with mass one: d shifted by ln(mass).
+    /// A copy with mass one: d shifted by ln(mass). Throws invalid_parameter
+    /// naming d where ln(mass) and d cancel beyond what Real resolves (|d| past
+    /// about 1/√ε, e.g. d = −1e308 with ln(mass) = 1e308): the copy's mass
+    /// would then be off by more than √ε, and it is not returned.
     power_exponential_force normalised() const {
-        return power_exponential_force(a_, b_, c_, d_ + log_survival(Real(0)));
+        using std::abs;
+        using std::sqrt;
+        const Real log_mass = log_survival(Real(0));
+        power_exponential_force unit(a_, b_, c_, d_ + log_mass);
+        const Real log_mass_left = unit.log_survival(Real(0));
+        if (!(abs(log_mass_left) <= sqrt(boost::math::tools::epsilon<Real>())))
+            detail::throw_invalid("power_exponential_force", "d",
+                                  "cancels ln(mass) = " + detail::format_value(log_mass) +
+                                      " beyond the precision of the type: normalised, the mass would be e^" +
+                                      detail::format_value(log_mass_left) + ", not 1",
+                                  detail::format_value(d_));
+        return unit;
     }
 
 private:
