@@ -424,6 +424,14 @@ private:
     const Derived& self() const { return static_cast<const Derived&>(*this); }
 };
 
+/// Whether a strength model gives ln H(Φ) itself (`log_cdf(Φ)`), exact where H
+/// underflows; the log-space strength integral takes it instead of ln of the cdf.
+template <class Strength, class Real, class = void>
+struct has_log_cdf : std::false_type {};
+template <class Strength, class Real>
+struct has_log_cdf<Strength, Real, std::void_t<decltype(std::declval<const Strength&>().log_cdf(std::declval<const Real&>()))>>
+    : std::true_type {};
+
 /// The strength at one radius: support, mass and cdf, with the radius passed only
 /// to size-conditional models. Specialisations keep per-radius constants.
 template <class Strength, class Real>
@@ -446,6 +454,13 @@ struct strength_at : strength_cdf_forms<strength_at<Strength, Real>, Real> {
     Real cdf(const Real& phi) const {
         if constexpr (Strength::dependence == strength_dependence::conditional_on_radius) return model.cdf(phi, radius);
         else return model.cdf(phi);
+    }
+    Real log_cdf(const Real& phi) const {
+        using std::log;
+        if constexpr (Strength::dependence != strength_dependence::conditional_on_radius &&
+                      has_log_cdf<Strength, Real>::value)
+            return model.log_cdf(phi);
+        else return log(cdf(phi));
     }
 };
 

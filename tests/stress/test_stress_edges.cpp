@@ -547,3 +547,37 @@ TEST(Regressions, NormalisingAMassBeyondThePrecisionIsRejectedNamingD) {
     const crushprob::power_exponential_force<double> large_d(2.6, 53, 15, -1e4);
     EXPECT_NEAR(large_d.normalised().log_survival(0.0), 0.0, 1e-11);
 }
+
+TEST(Regressions, LognormalStrengthWherePUnderflowsKeepsItsLowerTail) {
+    // Found by fuzz_scene_probability as a 16-s input: Eq. 11 normalised with a
+    // lognormal strength at F̄ = 1e-3 N. P ≈ e^{-811} is summed in log space,
+    // where ln H was ln of the cdf, which is subnormal or zero over much of the
+    // peak: P was off by 2.9e-6 with an estimate of 2.2e-8, and the size
+    // integral, fed that noise, refined to its last panel (15.8 million
+    // evaluations, 9 s). The reference is the long double instantiation, whose
+    // cdf stays normal there.
+    for (const double theta : {-41.6, -40.6}) {
+        const crushprob::two_regime_force<double> force(0.74, 0.40, 0.34, 20.3, -4.67, theta, 0.9);
+        const crushprob::two_regime_force<long double> force_ld(0.74L, 0.40L, 0.34L, 20.3L, -4.67L, theta, 0.9L);
+        const auto scene = crushprob::make_scene(force.normalised(), crushprob::lognormal_strength<double>(7.8, 0.3),
+                                                 crushprob::uniform_radius<double>(1e-3, 2e-3));
+        const auto scene_ld =
+            crushprob::make_scene(force_ld.normalised(), crushprob::lognormal_strength<long double>(7.8L, 0.3L),
+                                  crushprob::uniform_radius<long double>(1e-3L, 2e-3L));
+        for (const double mean_force : {1e-3, 3e-4, 1e-6}) {
+            crushprob::evaluation_options<long double> reference_options;
+            reference_options.relative_tolerance = 1e-16L;
+            const auto reference = crushprob::crush_probability(scene_ld, static_cast<long double>(mean_force), reference_options);
+            for (const double tolerance : {1e-6, 1e-10}) {
+                crushprob::evaluation_options<double> o;
+                o.relative_tolerance = tolerance;
+                const auto r = crushprob::crush_probability(scene, mean_force, o);
+                const double error = std::abs(static_cast<double>(static_cast<long double>(r.log_value) - reference.log_value));
+                EXPECT_LE(error, std::max(tolerance, r.rel_error))
+                    << "theta " << theta << ", F " << mean_force << ", tol " << tolerance << ": estimate " << r.rel_error;
+                EXPECT_LE(error, 1e-9) << "theta " << theta << ", F " << mean_force << ", tol " << tolerance;
+                EXPECT_LT(r.evaluations, 100000u) << "theta " << theta << ", F " << mean_force << ", tol " << tolerance;
+            }
+        }
+    }
+}

@@ -482,6 +482,25 @@ TEST(LognormalStrength, ValuesAndAgreement) {
     expect_round_trip(d, {20, 100, 300, 1000, 2000}, {1e-200, 1e-10, 0.3, 0.99});
 }
 
+TEST(LognormalStrength, LogCdfMatches50DigitsWhereTheCdfUnderflows) {
+    // ln H is what the log-space strength integral takes where P underflows: the
+    // log of a subnormal or zero cdf put P of a fuzzed scene off by 2.9e-6 with
+    // an estimate of 2e-8 (docs/reliability.md).
+    const double mu = 7.8, sd = 0.3;
+    const crushprob::lognormal_strength<double> d(mu, sd);
+    const crushprob::lognormal_strength<mp> m{mp(mu), mp(sd)};
+    for (double z : {-200.0, -60.0, -38.0, -37.5, -37.0, -20.0, -5.0, -1.0, 0.0, 1.0, 5.0, 9.0}) {
+        const double phi = std::exp(mu + sd * z);
+        const mp reference = log(m.cdf(mp(phi)));
+        const double value = d.log_cdf(phi);
+        EXPECT_LE(std::abs(value - static_cast<double>(reference)), 8 * DBL_EPSILON * std::max(1.0, std::abs(value)))
+            << "z = " << z << ": " << value << " against " << static_cast<double>(reference);
+    }
+    EXPECT_EQ(d.log_cdf(0.0), -std::numeric_limits<double>::infinity());
+    EXPECT_EQ(d.log_cdf(std::numeric_limits<double>::infinity()), 0.0);
+    EXPECT_INVALID(d.log_cdf(nan), "phi");
+}
+
 TEST(LognormalStrength, RejectsBadInput) {
     using S = crushprob::lognormal_strength<double>;
     EXPECT_INVALID(S(nan, 1), "log_mean");

@@ -5,6 +5,7 @@
 /// Lognormal strength: ln Φ ~ Normal(μ, s²), independent of size.
 
 #include <crushprob/core/error.hpp>
+#include <crushprob/core/special_functions.hpp>
 #include <crushprob/strength/dependence.hpp>
 #include <crushprob/strength/detail/checks.hpp>
 #include <crushprob/core/working_precision.hpp>
@@ -14,6 +15,7 @@
 #include <boost/math/special_functions/fpclassify.hpp>
 
 #include <cmath>
+#include <limits>
 
 namespace crushprob {
 
@@ -50,6 +52,18 @@ public:
         if ((boost::math::isinf)(phi)) return Real(1);
         using W = detail::working_precision_t<Real>;
         return Real(boost::math::erfc(-standardised(phi) / boost::math::constants::root_two<W>()) / 2);
+    }
+    /// ln H(Φ) = ln(erfc(−z/√2)/2), exact where H itself underflows, deep in the
+    /// lower tail (ln H = −700 at z = −37; the log-space strength integral takes
+    /// it there, where the log of a subnormal or zero H would lose P).
+    Real log_cdf(const Real& phi) const {
+        using std::log;
+        detail::require_strength_argument(model, phi);
+        if (!(phi > 0)) return -std::numeric_limits<Real>::infinity();
+        if ((boost::math::isinf)(phi)) return Real(0);
+        using W = detail::working_precision_t<Real>;
+        return Real(log_erfc(W(-standardised(phi) / boost::math::constants::root_two<W>())) -
+                    boost::math::constants::ln_two<W>());
     }
     /// erfc(z/√2)/2, computed directly: accurate in the upper tail.
     Real survival(const Real& phi) const {
