@@ -121,6 +121,11 @@ TEST(PowerExponential, RejectsBadParametersNamingThem) {
     EXPECT_TRUE(throws_naming([] { (void)G(2.6, 53, 0, 54); }, {"'c'", "0"}));
     EXPECT_TRUE(throws_naming([] { (void)G(2.6, 53, 15, not_a_number); }, {"'d'"}));
     EXPECT_TRUE(throws_naming([] { (void)G(2.6, 53, 15, -infinity); }, {"'d'"}));
+    // Found by fuzz_scene_file: ln Γ(b+1) overflows, and Boost.Math threw its
+    // overflow_error from the survival.
+    EXPECT_TRUE(throws_naming([] { (void)G(4.6, 2.91e307, 47, 54); }, {"'b'", "2.91e+307"}));
+    EXPECT_TRUE(throws_naming([] { (void)G(4.6, 3e305, 47, 54); }, {"'b'", "3e+305"}));
+    EXPECT_NO_THROW((void)G(4.6, 2.5e305, 47, 54).log_survival(0.0));
 }
 
 TEST(ExponentialTail, PrintedEq2HasTailMassFoundIndependently) {

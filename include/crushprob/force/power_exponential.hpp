@@ -9,6 +9,9 @@
 #include <crushprob/core/special_functions.hpp>
 #include <crushprob/force/power_exponential_moments.hpp>
 
+#include <boost/math/policies/policy.hpp>
+#include <boost/math/special_functions/gamma.hpp>
+
 #include <cmath>
 #include <limits>
 
@@ -35,6 +38,14 @@ public:
         detail::require_non_negative("power_exponential_force", "b", b);
         detail::require_positive("power_exponential_force", "c", c);
         detail::require_finite("power_exponential_force", "d", d);
+        // The survival's closed form takes ln Γ(b+1), which Boost.Math would
+        // report as an overflow_error past b ≈ 2.56e305 in double.
+        using overflow_to_infinity = boost::math::policies::policy<
+            boost::math::policies::overflow_error<boost::math::policies::ignore_error>>;
+        if (!(boost::math::isfinite)(boost::math::lgamma(Real(b_ + 1), overflow_to_infinity())))
+            detail::throw_invalid("power_exponential_force", "b",
+                                  "must leave ln Γ(b+1) finite in the type (b below about 2.56e305 in double)",
+                                  detail::format_value(b));
         using std::log;
         log_c_ = log(c_);
         log_prefactor_ = c_ * a_ - d_ - (b_ + 1) * log_c_;
