@@ -880,7 +880,13 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
             break;
         }
     }
-    panels.refine(f, tolerance, tail, Real(truncation + tail_error));
+    // Bisecting below the integrand's own rounding cannot lower |K − G|, only the
+    // rounding's noise, and would go on to the last panel (a fuzzed scene at
+    // ln P = −2.6e5, where ε|ln P| is 1e-10, took 4000 evaluations per strength
+    // integral at 1e-12): the target is the larger of the two, and the rounding
+    // is reported either way.
+    const Real rounding = integrand_rounding(magnitude, shift);
+    panels.refine(f, std::max(tolerance, rounding), tail, Real(truncation + tail_error));
     if constexpr (has_direct_pdf<ForceAt, Real>::value) {
         // A user pdf's tail ∫_{x_hi}^∞ g is an exp–sinh quadrature, needed only to
         // tol/8 of the whole sum, not of itself (deep in the tail it is e^{−600} of
@@ -919,7 +925,13 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
             auto again = strength_integral_with<N, true>(g, h, mean_force, tolerance);
             again.evaluations += evaluations;
             const Real plain = sum > 0 ? Real(shift + log_mass + log(sum)) : -inf;
-            if (again.log_value > -inf && !(again.log_value < plain)) return again;
+            // The plain sum carries the rounding of node values near or below the
+            // smallest normal numbers, which its |K − G| cannot see (0 where the few
+            // bits left agree: a fuzzed scene at P = 1e-314 fed such zeros and noise
+            // to its size integral, which refined to its last panel). So the log-space
+            // pass is taken unless it found markedly less, the sign that its
+            // sampled scale missed part of the integrand.
+            if (again.log_value > -inf && !(again.log_value < plain - Real(1e-3))) return again;
             out.evaluations = again.evaluations;
         }
     }
@@ -927,7 +939,7 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
     out.log_value = shift + log_mass + log(sum);
     out.value = scaled_value(shift, Real(mass * sum));
     out.rel_error = (panels.error() + truncation + tail_error) / sum;
-    out.rounding = integrand_rounding(magnitude, shift);
+    out.rounding = rounding;
     return out;
 }
 
@@ -1356,13 +1368,15 @@ log_integral<Real> integrate_over_index_with(LogF&& log_f, ScaledF&& scaled_f, c
         }
         return true;
     });
-    panels.refine(f, tolerance, piece_sum, piece_error);
+    // As in the strength integral: no bisection below the rounding of e^{ln f − shift}.
+    const Real rounding = integrand_rounding(Real(0), shift);
+    panels.refine(f, std::max(tolerance, rounding), piece_sum, piece_error);
     const Real sum = panels.value() + piece_sum;
     if (!(sum > 0)) return out;
     out.log_value = shift + log(sum);
     out.value = scaled_value(shift, sum);
     out.rel_error = (panels.error() + piece_error) / sum;
-    out.rounding = std::max(integrand_rounding(Real(0), shift), piece_rounding);
+    out.rounding = std::max(rounding, piece_rounding);
     return out;
 }
 

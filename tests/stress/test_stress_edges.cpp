@@ -32,6 +32,10 @@ constexpr double dbl_max = std::numeric_limits<double>::max();
 constexpr double dbl_min = std::numeric_limits<double>::min();
 constexpr double dbl_denorm = std::numeric_limits<double>::denorm_min();
 
+struct point_pair {
+    double s, z;
+};
+
 template <class Real>
 crushprob::power_law_strength<Real> eq3() {
     return {Real(0.0395), Real(-0.5), Real(160), Real(640)};
@@ -513,11 +517,9 @@ TEST(Regressions, IncompleteGammaRatioConvergesAtTheTopOfDoubleRange) {
     // reference is the same function in 50 digits, whose exponent range keeps
     // these z ordinary numbers.
     const double top = 1.79736913486231573e308;
-    struct point {
-        double s, z;
-    };
-    for (const point p : {point{1, top}, point{2.5, 1e308}, point{1, 2e292}, point{54, dbl_max}, point{1e300, 1.7e308},
-                          point{1e307, 1.7e308}, point{0.5, 1e300}, point{3, 1e250}}) {
+    for (const point_pair p : {point_pair{1, top}, point_pair{2.5, 1e308}, point_pair{1, 2e292}, point_pair{54, dbl_max},
+                               point_pair{1e300, 1.7e308}, point_pair{1e307, 1.7e308}, point_pair{0.5, 1e300},
+                               point_pair{3, 1e250}}) {
         const double value = crushprob::log_upper_incomplete_gamma_ratio(p.s, p.z);
         const reference_real reference =
             crushprob::log_upper_incomplete_gamma_ratio(reference_real(p.s), reference_real(p.z));
@@ -537,6 +539,27 @@ TEST(Regressions, IncompleteGammaRatioConvergesAtTheTopOfDoubleRange) {
     EXPECT_EQ(crushprob::log_upper_incomplete_gamma_ratio(1.0, top), 0.0);
 }
 
+TEST(Regressions, IncompleteGammaOfALargeOrderAtATinyArgumentDoesNotThrow) {
+    // Found by fuzz_scene_file: Eq. 1 with a = 4.61e-300, b = 9995 (z = ca =
+    // 1.6e-298); Boost.Math's gamma_p_derivative threw overflow_error from a
+    // tgamma on the way to a density that underflows. Boost's functions are now
+    // called with overflow to ∞ and underflow to 0.
+    for (const point_pair p : {point_pair{9996, 1.6135e-298}, point_pair{9996, 1e-300}, point_pair{200, 1e-300},
+                               point_pair{1e5, 1e-10}}) {
+        const double value = crushprob::log_upper_incomplete_gamma_ratio(p.s, p.z);
+        const reference_real reference =
+            crushprob::log_upper_incomplete_gamma_ratio(reference_real(p.s), reference_real(p.z));
+        EXPECT_LE(std::abs(value / static_cast<double>(reference) - 1), 64 * DBL_EPSILON) << "s = " << p.s << ", z = " << p.z;
+    }
+    const crushprob::power_exponential_force<double> force(4.61e-300, 9995, 35, 54);
+    const crushprob::power_exponential_force<long double> force_ld(4.61e-300L, 9995, 35, 54);
+    // ln S(0) = b ln a − d − ln c + ln ratio cancels terms of 6.9e6 down to 4.6e4:
+    // a few ε of the terms, absolutely.
+    EXPECT_LE(std::abs(force.log_survival(0.0) - static_cast<double>(force_ld.log_survival(0.0L))),
+              8 * DBL_EPSILON * 9995 * std::abs(std::log(4.61e-300)));
+    EXPECT_NEAR(force.normalised().log_survival(0.0), 0.0, 1e-9);
+}
+
 TEST(Regressions, NormalisingAMassBeyondThePrecisionIsRejectedNamingD) {
     // The same fuzzed scene: ln(mass) = 1e308 cancels d = −1e308 and leaves
     // nothing of ln c, so the "normalised" copy had mass e^{−19}.
@@ -548,6 +571,45 @@ TEST(Regressions, NormalisingAMassBeyondThePrecisionIsRejectedNamingD) {
     EXPECT_NEAR(large_d.normalised().log_survival(0.0), 0.0, 1e-11);
 }
 
+namespace {
+
+struct fuzzed_two_regime_lognormal {
+    double sigma, a2, b2, theta_deg, log_mean;
+};
+
+/// Eq. 11 normalised (A1 = 0.74, μ = 0.4, u* = 0.9) with lognormal(log_mean, 0.3)
+/// strengths and radii uniform on 1–2 mm, the family the fuzzer found slow: at
+/// each F̄ and tolerance the error against long double is within the estimate
+/// (or the tolerance), and the cost stays far from the nest's last panel.
+void expect_honest_and_bounded(const fuzzed_two_regime_lognormal& p, std::initializer_list<double> mean_forces,
+                               double largest_error) {
+    const crushprob::two_regime_force<double> force(0.74, 0.40, p.sigma, p.a2, p.b2, p.theta_deg, 0.9);
+    const crushprob::two_regime_force<long double> force_ld(0.74L, 0.40L, p.sigma, p.a2, p.b2, p.theta_deg, 0.9L);
+    const auto scene = crushprob::make_scene(force.normalised(), crushprob::lognormal_strength<double>(p.log_mean, 0.3),
+                                             crushprob::uniform_radius<double>(1e-3, 2e-3));
+    const auto scene_ld =
+        crushprob::make_scene(force_ld.normalised(), crushprob::lognormal_strength<long double>(p.log_mean, 0.3L),
+                              crushprob::uniform_radius<long double>(1e-3L, 2e-3L));
+    for (const double mean_force : mean_forces) {
+        crushprob::evaluation_options<long double> reference_options;
+        reference_options.relative_tolerance = 1e-16L;
+        const auto reference = crushprob::crush_probability(scene_ld, static_cast<long double>(mean_force), reference_options);
+        for (const double tolerance : {1e-6, 1e-10, 1e-12}) {
+            crushprob::evaluation_options<double> o;
+            o.relative_tolerance = tolerance;
+            const auto r = crushprob::crush_probability(scene, mean_force, o);
+            const double error = std::abs(static_cast<double>(static_cast<long double>(r.log_value) - reference.log_value));
+            const std::string at = "theta " + std::to_string(p.theta_deg) + ", log_mean " + std::to_string(p.log_mean) +
+                                   ", F " + std::to_string(mean_force) + ", tol " + std::to_string(tolerance);
+            EXPECT_LE(error, std::max(tolerance, r.rel_error)) << at << ": estimate " << r.rel_error;
+            EXPECT_LE(error, largest_error) << at;
+            EXPECT_LT(r.evaluations, 200000u) << at;
+        }
+    }
+}
+
+}  // namespace
+
 TEST(Regressions, LognormalStrengthWherePUnderflowsKeepsItsLowerTail) {
     // Found by fuzz_scene_probability as a 16-s input: Eq. 11 normalised with a
     // lognormal strength at F̄ = 1e-3 N. P ≈ e^{-811} is summed in log space,
@@ -556,28 +618,21 @@ TEST(Regressions, LognormalStrengthWherePUnderflowsKeepsItsLowerTail) {
     // integral, fed that noise, refined to its last panel (15.8 million
     // evaluations, 9 s). The reference is the long double instantiation, whose
     // cdf stays normal there.
-    for (const double theta : {-41.6, -40.6}) {
-        const crushprob::two_regime_force<double> force(0.74, 0.40, 0.34, 20.3, -4.67, theta, 0.9);
-        const crushprob::two_regime_force<long double> force_ld(0.74L, 0.40L, 0.34L, 20.3L, -4.67L, theta, 0.9L);
-        const auto scene = crushprob::make_scene(force.normalised(), crushprob::lognormal_strength<double>(7.8, 0.3),
-                                                 crushprob::uniform_radius<double>(1e-3, 2e-3));
-        const auto scene_ld =
-            crushprob::make_scene(force_ld.normalised(), crushprob::lognormal_strength<long double>(7.8L, 0.3L),
-                                  crushprob::uniform_radius<long double>(1e-3L, 2e-3L));
-        for (const double mean_force : {1e-3, 3e-4, 1e-6}) {
-            crushprob::evaluation_options<long double> reference_options;
-            reference_options.relative_tolerance = 1e-16L;
-            const auto reference = crushprob::crush_probability(scene_ld, static_cast<long double>(mean_force), reference_options);
-            for (const double tolerance : {1e-6, 1e-10}) {
-                crushprob::evaluation_options<double> o;
-                o.relative_tolerance = tolerance;
-                const auto r = crushprob::crush_probability(scene, mean_force, o);
-                const double error = std::abs(static_cast<double>(static_cast<long double>(r.log_value) - reference.log_value));
-                EXPECT_LE(error, std::max(tolerance, r.rel_error))
-                    << "theta " << theta << ", F " << mean_force << ", tol " << tolerance << ": estimate " << r.rel_error;
-                EXPECT_LE(error, 1e-9) << "theta " << theta << ", F " << mean_force << ", tol " << tolerance;
-                EXPECT_LT(r.evaluations, 100000u) << "theta " << theta << ", F " << mean_force << ", tol " << tolerance;
-            }
-        }
-    }
+    for (const double theta : {-41.6, -40.6})
+        expect_honest_and_bounded({0.34, 20.3, -4.67, theta, 7.8}, {1e-3, 3e-4, 1e-6}, 1e-9);
+}
+
+TEST(Regressions, StrengthIntegralsNearSubnormalPTakeTheLogSpacePass) {
+    // Found by fuzz_scene_probability (3.8 s): P ≈ 1e-314. The plain strength
+    // integral's sum, subnormal, was kept over the log-space one wherever it was
+    // larger by any amount, with an estimate of 0 from its few bits left; the
+    // size integral fed that noise took 8.5 million evaluations.
+    expect_honest_and_bounded({0.30, 22.3, -4.67, -14.6, 6.8}, {1e-3, 2e-3}, 1e-9);
+}
+
+TEST(Regressions, NoBisectionBelowTheRounding) {
+    // Found by fuzz_scene_probability as a timeout (26 s a point): ln P ≈ −2.6e5,
+    // where ε|ln P| alone is 6e-11, so at 1e-12 every strength integral and
+    // the size integral bisected to their last panels (15 million evaluations).
+    expect_honest_and_bounded({5.34, 22.3, -4.54, -41.6, 228}, {1e-3, 60}, 1e-8);
 }

@@ -10,6 +10,7 @@
 #include <crushprob/core/working_precision.hpp>
 
 #include <boost/math/constants/constants.hpp>
+#include <boost/math/policies/policy.hpp>
 #include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/special_functions/erf.hpp>
 #include <boost/math/special_functions/gamma.hpp>
@@ -22,6 +23,19 @@
 #include <type_traits>
 
 namespace crushprob {
+
+namespace detail {
+
+/// Boost.Math's policy for the incomplete gamma functions here: overflow gives
+/// ∞ and underflow 0, instead of Boost's overflow_error, which it raised from
+/// inside gamma_p_derivative(9996, 1.6e-298) (a tgamma it takes on the way to a
+/// density that underflows) and lgamma past 2.56e305. The callers take logs,
+/// compare with safe_log_threshold and fall back on forms that hold there.
+using overflow_to_infinity_policy =
+    boost::math::policies::policy<boost::math::policies::overflow_error<boost::math::policies::ignore_error>,
+                                  boost::math::policies::underflow_error<boost::math::policies::ignore_error>>;
+
+}  // namespace detail
 
 /// ln(e^a + e^b) without overflow or underflow.
 template <class Real>
@@ -188,11 +202,13 @@ Real log_upper_incomplete_gamma(const Real& s, const Real& z) {
                               detail::format_value(z));
     }
     if (z > s + 1) {
-        const Real q = boost::math::gamma_q(s, z);
-        if (q >= detail::safe_log_threshold<Real>()) return log(q) + boost::math::lgamma(s);
+        const Real q = boost::math::gamma_q(s, z, detail::overflow_to_infinity_policy());
+        if (q >= detail::safe_log_threshold<Real>())
+            return log(q) + boost::math::lgamma(s, detail::overflow_to_infinity_policy());
         return -z + (s - 1) * log(z) + detail::log_upper_gamma_ratio_continued_fraction(s, z);
     }
-    return log(boost::math::gamma_q(s, z)) + boost::math::lgamma(s);
+    return log(boost::math::gamma_q(s, z, detail::overflow_to_infinity_policy())) +
+           boost::math::lgamma(s, detail::overflow_to_infinity_policy());
 }
 
 /// ln(Γ(s, z) / (e^{-z} z^{s-1})) for s > 0, z > 0: the upper incomplete gamma
@@ -205,11 +221,11 @@ Real log_upper_incomplete_gamma_ratio(const Real& s, const Real& z) {
     detail::require_positive("log_upper_incomplete_gamma_ratio", "s", s);
     detail::require_positive("log_upper_incomplete_gamma_ratio", "z", z);
     const Real threshold = detail::safe_log_threshold<Real>();
-    const Real q = boost::math::gamma_q(s, z);
-    const Real density = boost::math::gamma_p_derivative(s, z);
+    const Real q = boost::math::gamma_q(s, z, detail::overflow_to_infinity_policy());
+    const Real density = boost::math::gamma_p_derivative(s, z, detail::overflow_to_infinity_policy());
     if (q >= threshold && density >= threshold) return log(q) - log(density);
     if (z > s + 1) return detail::log_upper_gamma_ratio_continued_fraction(s, z);
-    return log(q) - ((s - 1) * log(z) - z - boost::math::lgamma(s));
+    return log(q) - ((s - 1) * log(z) - z - boost::math::lgamma(s, detail::overflow_to_infinity_policy()));
 }
 
 /// ln erfc(z), exact where erfc(z) underflows.

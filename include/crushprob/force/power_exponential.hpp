@@ -9,7 +9,6 @@
 #include <crushprob/core/special_functions.hpp>
 #include <crushprob/force/power_exponential_moments.hpp>
 
-#include <boost/math/policies/policy.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 
 #include <cmath>
@@ -40,9 +39,7 @@ public:
         detail::require_finite("power_exponential_force", "d", d);
         // The survival's closed form takes ln Γ(b+1), which Boost.Math would
         // report as an overflow_error past b ≈ 2.56e305 in double.
-        using overflow_to_infinity = boost::math::policies::policy<
-            boost::math::policies::overflow_error<boost::math::policies::ignore_error>>;
-        if (!(boost::math::isfinite)(boost::math::lgamma(Real(b_ + 1), overflow_to_infinity())))
+        if (!(boost::math::isfinite)(boost::math::lgamma(Real(b_ + 1), detail::overflow_to_infinity_policy())))
             detail::throw_invalid("power_exponential_force", "b",
                                   "must leave ln Γ(b+1) finite in the type (b below about 2.56e305 in double)",
                                   detail::format_value(b));
