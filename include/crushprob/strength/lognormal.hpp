@@ -57,7 +57,6 @@ public:
     /// lower tail (ln H = −700 at z = −37; the log-space strength integral takes
     /// it there, where the log of a subnormal or zero H would lose P).
     Real log_cdf(const Real& phi) const {
-        using std::log;
         detail::require_strength_argument(model, phi);
         if (!(phi > 0)) return -std::numeric_limits<Real>::infinity();
         if ((boost::math::isinf)(phi)) return Real(0);
