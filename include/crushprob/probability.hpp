@@ -977,13 +977,18 @@ Real deterministic_strength(const Strength& strength, const Real& radius) {
 /// Cuts of the size integral: at most this many interior radius indices.
 template <class Real>
 struct index_cuts {
-    std::array<Real, 16> at{};
+    // Left unfilled: only the first `count` are read, and filling 16 costs a
+    // closed-form point of Eq. 15 a twentieth of its instructions.
+    std::array<Real, 16> at;
     std::size_t count = 0;
     void push(const Real& c) {
         if (c > 0 && c < 1 && count < at.size()) at[count++] = c;
     }
+    /// By insertion: there are a few cuts (Eq. 15 has at most two), where
+    /// std::sort's set-up outweighs the sorting.
     void sort_unique() {
-        std::sort(at.begin(), at.begin() + count);
+        for (std::size_t k = 1; k < count; ++k)
+            for (std::size_t j = k; j > 0 && at[j] < at[j - 1]; --j) std::swap(at[j], at[j - 1]);
         count = static_cast<std::size_t>(std::unique(at.begin(), at.begin() + count) - at.begin());
     }
     /// Calls `piece(a, b)` for each non-empty piece [a, b] of [0, 1] between the
@@ -1140,13 +1145,16 @@ integrated_piece<Real> no_integrated_piece(const Real&, const Real&, const Real&
 ///
 /// The normalised model (ln S(0 | I) subtracted per index) is left to the
 /// adaptive quadrature.
-template <class Real>
+///
+/// `W` is the type the exponent and the distances are formed in: the working
+/// precision where the rounding of an exponent of hundreds would show against
+/// the tolerance, Real itself where it cannot (two_regime_in_real_tolerance).
+template <class Real, class W = working_precision_t<Real>>
 class two_regime_index_piece {
 public:
     two_regime_index_piece(const two_regime_force<Real>& force, const characteristic_stress_strength<Real>& strength,
                            const uniform_radius<Real>& size, const Real& mean_force, const Real& tolerance)
         : terms_(force.terms()), tolerance_(tolerance) {
-        using W = working_precision_t<Real>;
         const W width = W(size.radius_max()) - W(size.radius_min());
         const W k = 4 * W(strength.sigma()) * width * width / W(mean_force);
         rho_ = W(size.radius_min()) / width;
@@ -1165,8 +1173,8 @@ public:
         if (!usable_ || !(boost::math::isfinite)(shift)) return {};
         // The regime holds over the whole piece when it holds at its middle: the
         // cuts are where it changes.
-        const working_precision_t<Real> u_middle = u_at(Real((a + b) / 2));
-        const bool exponential = u_middle >= working_precision_t<Real>(terms_.u_break);
+        const W u_middle = u_at(Real((a + b) / 2));
+        const bool exponential = u_middle >= W(terms_.u_break);
         if (exponential) {
             const integrated_piece<Real> closed = closed_exponential(a, b, shift);
             if (closed.found) return closed;
@@ -1221,14 +1229,12 @@ private:
     }
 
     /// u at radius index I, in the working precision: x = k (ρ + I)².
-    working_precision_t<Real> u_at(const Real& index) const {
-        using W = working_precision_t<Real>;
+    W u_at(const Real& index) const {
         const W j = rho_ + W(index);
         return k_ * j * j * W(terms_.cos_theta) + W(index) * W(terms_.sin_theta);
     }
 
     integrated_piece<Real> closed_exponential(const Real& a, const Real& b, const Real& shift) const {
-        using W = working_precision_t<Real>;
         using std::abs;
         using std::exp;
         using std::sqrt;
@@ -1282,7 +1288,7 @@ private:
         integrated_piece<Real> out;
         // u(m + h t) = c0 + c1 t + c2 t², from u = K J² + I sin θ, J = ρ + I, K = k cos θ.
         const Real middle = (a + b) / 2, half = (b - a) / 2;
-        const Real j0 = static_cast<Real>(rho_ + working_precision_t<Real>(middle));
+        const Real j0 = static_cast<Real>(rho_ + W(middle));
         const Real c0 = u_middle, c1 = half * (2 * u_curvature_ * j0 + terms_.sin_theta),
                    c2 = u_curvature_ * half * half;
         Real log_least;
@@ -1319,7 +1325,7 @@ private:
 
     const two_regime_terms<Real>& terms_;
     bool usable_ = false;
-    working_precision_t<Real> rho_ = 0, k_ = 0, curvature_ = 1, slope_ = 0, vertex_ = 0;
+    W rho_ = 0, k_ = 0, curvature_ = 1, slope_ = 0, vertex_ = 0;
     Real u_curvature_ = 0;  // K = k cos θ, u's coefficient of J²
     Real tolerance_;
     mutable Real log_tolerance_ = std::numeric_limits<Real>::quiet_NaN();
@@ -1461,6 +1467,17 @@ Real shared_tail_shape_ceiling() {
 template <class Real>
 Real fast_path_tolerance_floor() {
     return Real(1e-13);
+}
+
+/// At and above this requested tolerance Eq. 15's pieces form their exponents
+/// and distances in Real rather than the working precision: their rounding,
+/// ε|argument| relative, is then under 4e-13 where a closed form is taken
+/// unscaled (|argument| ≤ 745), within the rounding reported and far below the
+/// tolerance, while long double's x87 arithmetic cost double a third of the
+/// time on the paper's grid (docs/performance.md).
+template <class Real>
+Real two_regime_in_real_tolerance() {
+    return Real(1e-10);
 }
 
 /// Eq. 13 with Eq. 11's force and a Weibull strength: the size integral over
@@ -1614,9 +1631,7 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             };
             const auto outer = [&] {
                 if constexpr (two_regime_quadratic_in_index<Force, Strength, Size, Real>) {
-                    if (tolerance >= fast_path_tolerance_floor<Real>()) {
-                        const two_regime_index_piece<Real> piece(sc.force, sc.strength, sc.size, mean_force,
-                                                                 tolerance);
+                    const auto through_pieces = [&](const auto& piece) {
                         const auto direct = piece.integrate_unscaled(cuts);
                         evaluations += direct.evaluations;
                         if (direct.log_value > -inf) return direct;
@@ -1629,7 +1644,13 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                                                             evaluations += integrated.evaluations;
                                                             return integrated;
                                                         });
-                    }
+                    };
+                    if (tolerance >= two_regime_in_real_tolerance<Real>())
+                        return through_pieces(two_regime_index_piece<Real, Real>(sc.force, sc.strength, sc.size,
+                                                                                mean_force, tolerance));
+                    if (tolerance >= fast_path_tolerance_floor<Real>())
+                        return through_pieces(
+                            two_regime_index_piece<Real>(sc.force, sc.strength, sc.size, mean_force, tolerance));
                 }
                 return integrate_over_index(log_integrand, scaled_integrand, cuts, tolerance);
             }();

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -50,6 +51,8 @@ reference_real quadrature_log_probability(const eq15_parameters& p, double fbar)
 // The paper's constants (docs/theory.md § 4; radii of the DEM runs, 1–2 mm).
 const eq15_parameters paper{0.74, 0.40, 0.34, 20.3, -4.67, -41.6, 0.9, 40e6, 1e-3, 2e-3};
 
+constexpr double eps = std::numeric_limits<double>::epsilon();
+
 }  // namespace
 
 TEST(Eq15ClosedForm, ThePaperSceneAgreesWithFiftyDigitQuadratureAtEveryTolerance) {
@@ -68,10 +71,16 @@ TEST(Eq15ClosedForm, ThePaperSceneAgreesWithFiftyDigitQuadratureAtEveryTolerance
             if (fbar <= 130) {
                 // No quadrature left: rounding only, at any tolerance.
                 EXPECT_EQ(r.evaluations, 1u) << "F = " << fbar;
-                // ln P is itself rounded to ε|ln P| (up to 1e-15 here); P is not.
-                EXPECT_LE(error, 2e-15) << "F = " << fbar << " tol " << tolerance;
-                EXPECT_LE(crushprob_test::relative_difference(r.value, exp(reference)), 1e-15)
-                    << "F = " << fbar << " tol " << tolerance;
+                if (tolerance < crushprob::detail::two_regime_in_real_tolerance<double>()) {
+                    // The exponent in long double: ln P is itself rounded to ε|ln P|
+                    // (up to 1e-15 here); P is not.
+                    EXPECT_LE(error, 2e-15) << "F = " << fbar << " tol " << tolerance;
+                    EXPECT_LE(crushprob_test::relative_difference(r.value, exp(reference)), 1e-15)
+                        << "F = " << fbar << " tol " << tolerance;
+                } else {
+                    // The exponent in double: its rounding, a few ε of terms about |ln P|.
+                    EXPECT_LE(error, 16 * eps * (1 + std::fabs(double(reference)))) << "F = " << fbar << " tol " << tolerance;
+                }
             } else {
                 // The Gaussian-regime piece by Gauss–Legendre of the order its a priori
                 // bound picks, beside the closed form: 4–10 evaluations at 1e-4, 7–22
@@ -83,6 +92,26 @@ TEST(Eq15ClosedForm, ThePaperSceneAgreesWithFiftyDigitQuadratureAtEveryTolerance
                         << "F = " << fbar << " tol " << tolerance;
                 }
             }
+        }
+    }
+}
+
+TEST(Eq15ClosedForm, ExponentsOfHundredsFormedInDoubleStayAtTheirRounding) {
+    // At and above two_regime_in_real_tolerance the pieces form their exponents
+    // in double. Where the closed form is taken unscaled its argument is a few
+    // hundred; from 0.9 to 3 N the paper's ln P runs from −630 to −190 (below,
+    // P leaves the normal numbers and the scaled quadrature takes over), and the
+    // rounding of the argument, ε|argument|, is the whole error.
+    const auto scene = scene_of<double>(paper);
+    for (double fbar : {0.9, 1.0, 1.5, 2.0, 3.0}) {
+        const reference_real reference = quadrature_log_probability(paper, fbar);
+        const double bound = 16 * eps * (1 + std::fabs(double(reference)));
+        for (double tolerance : {1e-4, 1e-6, 1e-9, 1e-10, 1e-12}) {
+            const auto r = crushprob::crush_probability(scene, fbar, options(tolerance));
+            const double error = true_error(r, reference);
+            EXPECT_EQ(r.evaluations, 1u) << "F = " << fbar << " tol " << tolerance;
+            EXPECT_LE(error, r.rel_error) << "F = " << fbar << " tol " << tolerance;
+            EXPECT_LE(error, bound) << "F = " << fbar << " tol " << tolerance;
         }
     }
 }

@@ -154,3 +154,21 @@ TEST(ScaledErfcOfRoot, DoublePathTakesBackTheRoundingOfTheRoot) {
     }
     EXPECT_LE(worst, 3.0 * eps) << "at y = " << worst_y;
 }
+
+// With a double y (Eq. 15's pieces at loose tolerances) the gap y − a² is formed
+// in double: the same correction, without long double arithmetic.
+TEST(ScaledErfcOfRoot, DoubleArgumentTakesBackTheRoundingOfTheRootToo) {
+    double worst = 0, worst_y = 0;
+    for (int k = 1; k <= 3000; ++k) {
+        const double y = 900.0 * k / 3000 + 1.0 / 3;
+        const reference_real exact = exp(reference_real(y)) * boost::math::erfc(sqrt(reference_real(y)));
+        const double error = crushprob_test::relative_difference(crushprob::detail::scaled_erfc_of_root<double>(y), exact);
+        if (error > worst) {
+            worst = error;
+            worst_y = y;
+        }
+        const double a = std::sqrt(y);
+        EXPECT_EQ(crushprob::detail::square_root_gap(y, a), crushprob::detail::square_root_gap(static_cast<long double>(y), a)) << y;
+    }
+    EXPECT_LE(worst, 3.0 * eps) << "at y = " << worst_y;
+}

@@ -56,6 +56,13 @@ inline double square_root_gap(const long double& y, double a) {
     return static_cast<double>((y - static_cast<long double>(square.high)) - static_cast<long double>(square.low));
 }
 
+/// The same for y in double: y − high is exact (Sterbenz: high is within a
+/// factor two of y), and the difference is rounded once, without x87 arithmetic.
+inline double square_root_gap(double y, double a) {
+    const exact_square square(a);
+    return (y - square.high) - square.low;
+}
+
 /// Σ_k (−1)^k (2k−1)!!/(2x²)^k, the asymptotic series of √π x erfcx(x), from
 /// x² = `x_squared`: its terms fall until k ≈ x², and it is summed until a term
 /// is below ε/16 of the sum (8 terms at x = 26 in double).

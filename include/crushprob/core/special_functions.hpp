@@ -98,9 +98,10 @@ W square_rounding(const W& a, const W& square) {
 /// (1/(a√π)) Σ (−1)^k (2k−1)!!/(2a²)^k (erfcx_asymptotic_sum). Only a², y − a² and
 /// the series touch the working precision: long double's x87 arithmetic is slow.
 /// For double, erfcx(a) of core/erfcx.hpp itself, with the same correction for
-/// the rounding of the root and a² split exactly.
-template <class Real>
-Real scaled_erfc_of_root(const working_precision_t<Real>& y) {
+/// the rounding of the root and a² split exactly; y may be a double itself there
+/// (Eq. 15's pieces at loose tolerances), which keeps x87 arithmetic out.
+template <class Real, class Y = working_precision_t<Real>>
+Real scaled_erfc_of_root(const Y& y) {
     using W = working_precision_t<Real>;
     using std::exp;
     using std::sqrt;
