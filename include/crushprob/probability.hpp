@@ -1471,7 +1471,7 @@ Real fast_path_tolerance_floor() {
 
 /// At and above this requested tolerance Eq. 15's pieces form their exponents
 /// and distances in Real rather than the working precision: their rounding,
-/// ε|argument| relative, is then under 4e-13 where a closed form is taken
+/// ε|argument| relative, is then under 1.7e-13 where a closed form is taken
 /// unscaled (|argument| ≤ 745), within the rounding reported and far below the
 /// tolerance, while long double's x87 arithmetic cost double a third of the
 /// time on the paper's grid (docs/performance.md).
