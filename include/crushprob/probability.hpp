@@ -977,8 +977,8 @@ Real deterministic_strength(const Strength& strength, const Real& radius) {
 /// Cuts of the size integral: at most this many interior radius indices.
 template <class Real>
 struct index_cuts {
-    // Left unfilled: only the first `count` are read, and filling 16 costs a
-    // closed-form point of Eq. 15 a twentieth of its instructions.
+    // Left unfilled: only the first `count` are read, and filling all 16 was 22
+    // of the thousand instructions of a closed-form point of Eq. 15.
     std::array<Real, 16> at;
     std::size_t count = 0;
     void push(const Real& c) {
@@ -1228,7 +1228,7 @@ private:
         return exp(terms_.log_survival(u));
     }
 
-    /// u at radius index I, in the working precision: x = k (ρ + I)².
+    /// u at radius index I, formed in W: x = k (ρ + I)².
     W u_at(const Real& index) const {
         const W j = rho_ + W(index);
         return k_ * j * j * W(terms_.cos_theta) + W(index) * W(terms_.sin_theta);
@@ -1263,7 +1263,9 @@ private:
         }
         // e^{argument} from the argument rounded to Real, its rounding taken back to
         // first order: unscaled (integrate_unscaled) the argument reaches hundreds,
-        // and its rounding alone would cost ε|argument| relative.
+        // and its rounding alone would cost ε|argument| relative. With W = Real
+        // there is nothing to take back, and that is the cost accepted at loose
+        // tolerances (two_regime_in_real_tolerance).
         const W argument = W(terms_.log_tail_factor) + exponent - W(shift);
         const Real rounded_argument = static_cast<Real>(argument);
         const Real value = static_cast<Real>(exp(rounded_argument)) *
@@ -1473,8 +1475,8 @@ Real fast_path_tolerance_floor() {
 /// and distances in Real rather than the working precision: their rounding,
 /// ε|argument| relative, is then under 1.7e-13 where a closed form is taken
 /// unscaled (|argument| ≤ 745), within the rounding reported and far below the
-/// tolerance, while long double's x87 arithmetic cost double a third of the
-/// time on the paper's grid (docs/performance.md).
+/// tolerance, while long double's x87 arithmetic was a third of a point's time
+/// on the paper's grid (docs/performance.md).
 template <class Real>
 Real two_regime_in_real_tolerance() {
     return Real(1e-10);
