@@ -138,37 +138,36 @@ TEST(ErfcByErfcx, IsWithinThreeEpsilonOfFiftyDigits) {
 
 // The double path of scaled_erfc_of_root takes the root of a long double y: its
 // rounding is taken back, so the result is erfcx(√y) for the y given, not for
-// √y rounded (which at √y = 20 would be off by up to 2a² ε/2 ≈ 400 ε).
+// √y rounded (which at √y = 20 would be off by up to 2a² ε/2 ≈ 400 ε). A double
+// y (Eq. 15's pieces at loose tolerances) takes the same correction with the gap
+// y − a² formed in double, which equals the long double one.
 TEST(ScaledErfcOfRoot, DoublePathTakesBackTheRoundingOfTheRoot) {
     using W = crushprob::detail::working_precision_t<double>;
-    double worst = 0, worst_y = 0;
+    struct worst_error {
+        double error = 0, y = 0;
+        void take(double e, double at) {
+            if (e > error) {
+                error = e;
+                y = at;
+            }
+        }
+    } of_working, of_double;
     for (int k = 1; k <= 3000; ++k) {
         const W y = W(900) * k / 3000 + W(1) / 3;
-        const reference_real root = sqrt(reference_real(y));
-        const reference_real exact = exp(reference_real(y)) * boost::math::erfc(root);
-        const double error = crushprob_test::relative_difference(crushprob::detail::scaled_erfc_of_root<double>(y), exact);
-        if (error > worst) {
-            worst = error;
-            worst_y = static_cast<double>(y);
-        }
-    }
-    EXPECT_LE(worst, 3.0 * eps) << "at y = " << worst_y;
-}
-
-// With a double y (Eq. 15's pieces at loose tolerances) the gap y − a² is formed
-// in double: the same correction, without long double arithmetic.
-TEST(ScaledErfcOfRoot, DoubleArgumentTakesBackTheRoundingOfTheRootToo) {
-    double worst = 0, worst_y = 0;
-    for (int k = 1; k <= 3000; ++k) {
-        const double y = 900.0 * k / 3000 + 1.0 / 3;
         const reference_real exact = exp(reference_real(y)) * boost::math::erfc(sqrt(reference_real(y)));
-        const double error = crushprob_test::relative_difference(crushprob::detail::scaled_erfc_of_root<double>(y), exact);
-        if (error > worst) {
-            worst = error;
-            worst_y = y;
-        }
-        const double a = std::sqrt(y);
-        EXPECT_EQ(crushprob::detail::square_root_gap(y, a), crushprob::detail::square_root_gap(static_cast<long double>(y), a)) << y;
+        of_working.take(crushprob_test::relative_difference(crushprob::detail::scaled_erfc_of_root<double>(y), exact),
+                        static_cast<double>(y));
+        const double y_double = 900.0 * k / 3000 + 1.0 / 3;
+        const reference_real exact_double =
+            exp(reference_real(y_double)) * boost::math::erfc(sqrt(reference_real(y_double)));
+        of_double.take(
+            crushprob_test::relative_difference(crushprob::detail::scaled_erfc_of_root<double>(y_double), exact_double),
+            y_double);
+        const double a = std::sqrt(y_double);
+        EXPECT_EQ(crushprob::detail::square_root_gap(y_double, a),
+                  crushprob::detail::square_root_gap(static_cast<long double>(y_double), a))
+            << y_double;
     }
-    EXPECT_LE(worst, 3.0 * eps) << "at y = " << worst_y;
+    EXPECT_LE(of_working.error, 3.0 * eps) << "long double y, at y = " << of_working.y;
+    EXPECT_LE(of_double.error, 3.0 * eps) << "double y, at y = " << of_double.y;
 }

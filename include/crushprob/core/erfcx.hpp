@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 namespace crushprob {
 namespace detail {
@@ -49,18 +50,16 @@ struct exact_square {
     }
 };
 
-/// y − a² for a = √y rounded to double, y in the working precision of double:
-/// with a² split exactly, the difference is that of y and a², rounded once.
-inline double square_root_gap(const long double& y, double a) {
+/// y − a² for a = √y rounded to double, y in double or in its working precision
+/// (long double): with a² split exactly, the difference is formed in y's type
+/// and rounded once. In double y − high is exact (Sterbenz: high is within a
+/// factor two of y), so no x87 arithmetic is needed there.
+template <class Y>
+double square_root_gap(const Y& y, double a) {
+    static_assert(std::is_same_v<Y, double> || std::is_same_v<Y, long double>,
+                  "square_root_gap: y is a double or a long double");
     const exact_square square(a);
-    return static_cast<double>((y - static_cast<long double>(square.high)) - static_cast<long double>(square.low));
-}
-
-/// The same for y in double: y − high is exact (Sterbenz: high is within a
-/// factor two of y), and the difference is rounded once, without x87 arithmetic.
-inline double square_root_gap(double y, double a) {
-    const exact_square square(a);
-    return (y - square.high) - square.low;
+    return static_cast<double>((y - static_cast<Y>(square.high)) - static_cast<Y>(square.low));
 }
 
 /// Σ_k (−1)^k (2k−1)!!/(2x²)^k, the asymptotic series of √π x erfcx(x), from
