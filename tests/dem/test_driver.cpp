@@ -34,10 +34,20 @@ void expect_all_finite(const std::vector<std::string>& lines, const std::string&
     }
 }
 
+// One file per test: ctest runs the Driver tests in parallel, and a shared
+// file let one test's run truncate the stderr another was about to read.
+std::string stderr_path() {
+    return ::testing::TempDir() + "/dem_driver_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".stderr";
+}
+
 int run(const std::string& arguments) {
-    return std::system((std::string(CRUSHPROB_DEM_DRIVER) + " " + arguments + " 2> " +
-                        ::testing::TempDir() + "/dem_driver_stderr.txt")
-                           .c_str());
+    return std::system((std::string(CRUSHPROB_DEM_DRIVER) + " " + arguments + " 2> " + stderr_path()).c_str());
+}
+
+std::string first_stderr_line() {
+    const auto lines = read_lines(stderr_path());
+    return lines.empty() ? std::string("<stderr empty>") : lines.front();
 }
 
 }  // namespace
@@ -73,16 +83,15 @@ TEST(Driver, TinyCrushingRunWritesTheTablesOfTheIssue) {
 }
 
 TEST(Driver, BadOptionsFailBeforeAnyStepNamingTheParameter) {
-    const std::string err = ::testing::TempDir() + "/dem_driver_stderr.txt";
     EXPECT_NE(run("--particles 300 --width 0.018 --crush stress:abc --out " + ::testing::TempDir()), 0);
-    EXPECT_NE(read_lines(err).at(0).find("--crush"), std::string::npos);
+    EXPECT_NE(first_stderr_line().find("--crush"), std::string::npos) << first_stderr_line();
     EXPECT_NE(run("--particles 300 --width 0.018 --crush explode --out " + ::testing::TempDir()), 0);
-    EXPECT_NE(read_lines(err).at(0).find("'explode'"), std::string::npos);
+    EXPECT_NE(first_stderr_line().find("'explode'"), std::string::npos) << first_stderr_line();
     EXPECT_NE(run("--particles 300 --width 0.018 --timestep-factor 0.5 --out " + ::testing::TempDir()), 0);
-    EXPECT_NE(read_lines(err).at(0).find("timestep"), std::string::npos);
+    EXPECT_NE(first_stderr_line().find("timestep"), std::string::npos) << first_stderr_line();
     EXPECT_NE(run("--particles 300 --width 0.018 --vector-loops sse --out " + ::testing::TempDir()), 0);
-    EXPECT_NE(read_lines(err).at(0).find("'--vector-loops'"), std::string::npos);
-    EXPECT_NE(read_lines(err).at(0).find("'sse'"), std::string::npos);
+    EXPECT_NE(first_stderr_line().find("'--vector-loops'"), std::string::npos) << first_stderr_line();
+    EXPECT_NE(first_stderr_line().find("'sse'"), std::string::npos) << first_stderr_line();
 }
 
 TEST(Driver, RunFromAStateFileEqualsTheRunThatWroteIt) {
