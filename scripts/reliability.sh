@@ -11,7 +11,12 @@
 #     of the asan test preset (listed, with the reason, in docs/reliability.md);
 #  3. the three fuzz targets side by side, each for FUZZ_SECONDS (default 90) of
 #     wall time from its committed seed corpus (the corpus is only read; new
-#     inputs go to build/asan/fuzz/).
+#     inputs go to build/asan/fuzz/), with libFuzzer's -seed=FUZZ_SEED
+#     (default 1; 0 lets libFuzzer draw one): a fixed seed makes a gate of
+#     what would otherwise be a lottery. The run then draws the same sequence of
+#     inputs on any machine for as long as it lasts, so a longer seeded run made
+#     before landing (docs/reliability.md) covers what CI runs; exploring afresh is
+#     FUZZ_SEED=0 with a larger FUZZ_SECONDS.
 # Exits non-zero on a build failure, a failing test, a sanitizer report or a
 # fuzzer crash; a crash input is left as build/asan/fuzz/crash-<target>-*,
 # to be copied into tests/fuzz/regressions/<target>/.
@@ -19,6 +24,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 fuzz_seconds=${FUZZ_SECONDS:-90}
+fuzz_seed=${FUZZ_SEED:-1}
 stage_start=$SECONDS
 stage_done() { echo "== reliability: $1 took $((SECONDS - stage_start)) s"; stage_start=$SECONDS; }
 
@@ -48,12 +54,12 @@ fuzz_one() {
   mkdir -p "$scratch"
   ./build/asan/tests/fuzz/fuzz_$target \
     -max_total_time="$fuzz_seconds" -timeout=90 -rss_limit_mb=4096 \
-    -dict="$dict" -print_final_stats=1 \
+    -dict="$dict" -seed="$fuzz_seed" -print_final_stats=1 \
     -artifact_prefix="$fuzz_dir/crash-$target-" \
     "$scratch" "$corpus" >"$fuzz_dir/$target.log" 2>&1 || status=$?
   echo "$status" >"$fuzz_dir/$target.status"
 }
-echo "== reliability: fuzz_{${targets// /,}} side by side for ${fuzz_seconds} s"
+echo "== reliability: fuzz_{${targets// /,}} side by side for ${fuzz_seconds} s, seed ${fuzz_seed}"
 for target in $targets; do fuzz_one "$target" & done
 wait
 failed=0
