@@ -149,6 +149,13 @@ Real sqrt_of(const Real& v) {
 /// of Birnbaum and of Komatsu on the Mills ratio); c = 2 misses the term by
 /// under (2 − 4/π) / (2 (a + 1.1)²) of itself, and the term is ε(a² + a) of
 /// erfc(a) at most, so that leaves under 0.4ε.
+/// The root itself is taken from t formed in Real (two more roundings, which
+/// the Taylor term takes back with the root's own: |r| stays under 2εa, and the
+/// term's square, about (2εt)², is far below ε), so that erfc(a), the longest
+/// chain, does not wait for the working precision's division and root: x87
+/// arithmetic on that chain was a quarter of a point of Eq. 8. Where t in Real
+/// is not a normal number (it left Real's range, or lost bits below it), the
+/// root of the working t.
 template <class Real>
 struct erfc_of_root {
     using working = working_precision_t<Real>;
@@ -156,9 +163,13 @@ struct erfc_of_root {
     Real root, root_rounding, erfc_of_rounded_root;
 
     erfc_of_root(const Real& beta, const Real& phi, const Real& mean_force)
-        : t(working(beta) * working(phi) / working(mean_force)), root(Real(sqrt_of(t))),
+        : t(working(beta) * working(phi) / working(mean_force)), root(root_of(Real(beta * phi / mean_force), t)),
           root_rounding(Real((t - working(root) * working(root)) / (2 * working(root)))),
           erfc_of_rounded_root(fast_erfc(root)) {}
+
+    static Real root_of(const Real& t_in_real, const working& t_working) {
+        return (boost::math::isnormal)(t_in_real) ? sqrt_of(t_in_real) : Real(sqrt_of(t_working));
+    }
 
     /// r (2/√π) e^{−a²} / erfc(a), the relative size of the Taylor term.
     Real relative_correction() const { return root_rounding * (root + sqrt_of(Real(root * root + 2))); }

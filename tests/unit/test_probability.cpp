@@ -15,8 +15,12 @@
 
 #include <crushprob_test_support.hpp>
 
+#include <boost/math/constants/constants.hpp>
+#include <boost/math/special_functions/erf.hpp>
+
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 using crushprob_test::log_difference;
@@ -147,6 +151,41 @@ TEST(Eq8, ClosedFormAgreesWithTheGenericQuadratureOfTheSameModels) {
         EXPECT_NEAR(numeric.value / closed.value, 1.0, 1e-9) << f;
         EXPECT_GT(numeric.evaluations, closed.evaluations);
     }
+}
+
+// t = βΦ/F̄ reaches hundreds in Eq. 8's direct form, where erfc(√t) turns a
+// relative error η of the root into 2tη of its value: the root, taken from t in
+// double, is off by up to 1.5ε, so without the Taylor term that takes its
+// rounding back P would be off by up to 3εt (2000ε at t = 650). Against the
+// closed form in 50 digits, over random scenes with t_lo from 2 to 650 and
+// Φ_hi ≥ 2Φ_lo, so that erfc(√t_hi) ≤ erfc(√t_lo)/2 and P, a normal double, is
+// the plain difference times constants (not e^{ln P}, which carries ε|ln P|).
+TEST(Eq8, ClosedFormIsWithinTenUlpsWhereTIsHundreds) {
+    std::mt19937_64 rng(8);
+    std::uniform_real_distribution<double> unit(0, 1);
+    int checked = 0;
+    double worst = 0, worst_t = 0;
+    while (checked < 3000) {
+        const double beta = 0.5 * std::pow(80.0, unit(rng)), lo = 10 * std::pow(100.0, unit(rng));
+        const double hi = lo * (2 + 9 * unit(rng)), fbar = std::pow(1000.0, unit(rng));
+        const double t = beta * lo / fbar;
+        if (!(t >= 2 && t <= 650)) continue;
+        const auto sc = crushprob::make_scene(crushprob::exponential_tail_force<double>(247, beta, 0),
+                                              crushprob::power_law_strength<double>(0.0395, -0.5, lo, hi));
+        const auto r = crush_probability(sc, fbar);
+        if (!(r.value > 1e-280)) continue;
+        ++checked;
+        const reference_real t_lo = reference_real(beta) * lo / fbar, t_hi = reference_real(beta) * hi / fbar;
+        const reference_real exact = reference_real(0.0395) * 247 * boost::math::constants::root_pi<reference_real>() *
+                                     sqrt(reference_real(fbar) / beta) / beta *
+                                     (boost::math::erfc(sqrt(t_lo)) - boost::math::erfc(sqrt(t_hi)));
+        const double error = relative_difference(r.value, exact);
+        if (error > worst) {
+            worst = error;
+            worst_t = t;
+        }
+    }
+    EXPECT_LE(worst, 10 * std::numeric_limits<double>::epsilon()) << "at t = " << worst_t;
 }
 
 TEST(Tolerance, TheErrorEstimateBoundsTheTrueErrorAndLooserToleranceCostsLess) {
