@@ -153,9 +153,10 @@ Real sqrt_of(const Real& v) {
 /// the Taylor term takes back with the root's own: |r| stays under 2εa, and the
 /// term's square, about (2εt)², is far below ε), so that erfc(a), the longest
 /// chain, does not wait for the working precision's division and root: x87
-/// arithmetic on that chain was a quarter of a point of Eq. 8. Where t in Real
-/// is not a normal number (it left Real's range, or lost bits below it), the
-/// root of the working t.
+/// arithmetic on that chain was a quarter of a point of Eq. 8. Where βΦ or t in
+/// Real is not a normal number (out of Real's range, or bits lost below it: a
+/// subnormal βΦ over a subnormal F̄ gives a normal t good to a few digits, whose
+/// root the first-order term could not mend), the root of the working t.
 template <class Real>
 struct erfc_of_root {
     using working = working_precision_t<Real>;
@@ -163,12 +164,14 @@ struct erfc_of_root {
     Real root, root_rounding, erfc_of_rounded_root;
 
     erfc_of_root(const Real& beta, const Real& phi, const Real& mean_force)
-        : t(working(beta) * working(phi) / working(mean_force)), root(root_of(Real(beta * phi / mean_force), t)),
+        : t(working(beta) * working(phi) / working(mean_force)), root(root_of(Real(beta * phi), mean_force, t)),
           root_rounding(Real((t - working(root) * working(root)) / (2 * working(root)))),
           erfc_of_rounded_root(fast_erfc(root)) {}
 
-    static Real root_of(const Real& t_in_real, const working& t_working) {
-        return (boost::math::isnormal)(t_in_real) ? sqrt_of(t_in_real) : Real(sqrt_of(t_working));
+    static Real root_of(const Real& product, const Real& mean_force, const working& t_working) {
+        const Real t_in_real = product / mean_force;
+        return (boost::math::isnormal)(product) && (boost::math::isnormal)(t_in_real) ? sqrt_of(t_in_real)
+                                                                                      : Real(sqrt_of(t_working));
     }
 
     /// r (2/√π) e^{−a²} / erfc(a), the relative size of the Taylor term.

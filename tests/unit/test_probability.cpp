@@ -188,6 +188,29 @@ TEST(Eq8, ClosedFormIsWithinTenUlpsWhereTIsHundreds) {
     EXPECT_LE(worst, 10 * std::numeric_limits<double>::epsilon()) << "at t = " << worst_t;
 }
 
+// βΦ and F̄ both deep in the subnormals (β = 1e-170, Φ from 1e-150, F̄ from
+// 1e-321): t = βΦ/F̄ is of order ten, but βΦ in double keeps about 11 bits,
+// and a root taken from it would be off by up to 1e-4 relative, beyond what
+// the first-order term mends (2(ra)², 1e-6 of P and more). The root then comes
+// from the working precision.
+TEST(Eq8, SubnormalProductAndMeanForceTakeTheRootOfTheWorkingT) {
+    const double beta = 1e-170, lo = 1e-150, hi = 4e-150, alpha = 1e-85, k = 1e-10;
+    const auto sc = crushprob::make_scene(crushprob::exponential_tail_force<double>(alpha, beta, 0),
+                                          crushprob::power_law_strength<double>(k, -0.5, lo, hi));
+    for (double fbar : {1e-321, 1.5e-321, 2e-321, 3e-321, 5e-321}) {
+        const auto r = crush_probability(sc, fbar);
+        ASSERT_TRUE(std::isfinite(r.log_value)) << fbar;
+        const reference_real t_lo = reference_real(beta) * lo / fbar, t_hi = reference_real(beta) * hi / fbar;
+        const reference_real exact = reference_real(k) * reference_real(alpha) *
+                                     boost::math::constants::root_pi<reference_real>() *
+                                     sqrt(reference_real(fbar) / beta) / beta *
+                                     (boost::math::erfc(sqrt(t_lo)) - boost::math::erfc(sqrt(t_hi)));
+        const double error = static_cast<double>(abs(reference_real(r.log_value) - log(exact)));
+        EXPECT_LE(error, 16 * std::numeric_limits<double>::epsilon() * (1 + std::abs(r.log_value)))
+            << "F = " << fbar << ", t_lo = " << static_cast<double>(t_lo) << ", ln P = " << r.log_value;
+    }
+}
+
 TEST(Tolerance, TheErrorEstimateBoundsTheTrueErrorAndLooserToleranceCostsLess) {
     const auto ref = crush_probability(eq15_scene<reference_real>(), reference_real(60), reference_options<reference_real>());
     std::size_t previous_cost = std::numeric_limits<std::size_t>::max();
