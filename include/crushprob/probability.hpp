@@ -150,8 +150,8 @@ Real sqrt_of(const Real& v) {
 /// under (2 − 4/π) / (2 (a + 1.1)²) of itself, and the term is ε(a² + a) of
 /// erfc(a) at most, so that leaves under 0.4ε.
 /// The root itself is taken from t formed in Real (two more roundings, which
-/// the Taylor term takes back with the root's own: |r| stays under 2εa, and the
-/// term's square, about (2εt)², is far below ε), so that erfc(a), the longest
+/// the Taylor term takes back with the root's own: |r| stays under εa, and the
+/// second-order remainder, about 2ε²t², is far below ε), so that erfc(a), the longest
 /// chain, does not wait for the working precision's division and root: x87
 /// arithmetic on that chain was a quarter of a point of Eq. 8. Where βΦ or t in
 /// Real is not a normal number (out of Real's range, or bits lost below it: a

@@ -155,8 +155,8 @@ TEST(Eq8, ClosedFormAgreesWithTheGenericQuadratureOfTheSameModels) {
 
 // t = βΦ/F̄ reaches hundreds in Eq. 8's direct form, where erfc(√t) turns a
 // relative error η of the root into 2tη of its value: the root, taken from t in
-// double, is off by up to 1.5ε, so without the Taylor term that takes its
-// rounding back P would be off by up to 3εt (2000ε at t = 650). Against the
+// double, is off by up to ε, so without the Taylor term that takes its
+// rounding back P would be off by up to 2εt (1300ε at t = 650; 680ε seen). Against the
 // closed form in 50 digits, over random scenes with t_lo from 2 to 650 and
 // Φ_hi ≥ 2Φ_lo, so that erfc(√t_hi) ≤ erfc(√t_lo)/2 and P, a normal double, is
 // the plain difference times constants (not e^{ln P}, which carries ε|ln P|).
