@@ -63,6 +63,14 @@ double error_against(const crushprob::probability_result<double>& r, const crush
     return log_difference(r.log_value, ref.log_value);
 }
 
+/// Eq. 8's closed form in 50 digits, (kα/β) √(πF̄/β) [erfc(√t_lo) − erfc(√t_hi)],
+/// from the double parameters the scene holds.
+reference_real eq8_in_fifty_digits(double k, double alpha, double beta, double lo, double hi, double fbar) {
+    const reference_real t_lo = reference_real(beta) * lo / fbar, t_hi = reference_real(beta) * hi / fbar;
+    return reference_real(k) * alpha * boost::math::constants::root_pi<reference_real>() *
+           sqrt(reference_real(fbar) / beta) / beta * (boost::math::erfc(sqrt(t_lo)) - boost::math::erfc(sqrt(t_hi)));
+}
+
 }  // namespace
 
 TEST(SpotValues, Eq7Eq8Eq15MatchTheIndependent40DigitEvaluation) {
@@ -175,11 +183,7 @@ TEST(Eq8, ClosedFormIsWithinTenUlpsWhereTIsHundreds) {
         const auto r = crush_probability(sc, fbar);
         if (!(r.value > 1e-280)) continue;
         ++checked;
-        const reference_real t_lo = reference_real(beta) * lo / fbar, t_hi = reference_real(beta) * hi / fbar;
-        const reference_real exact = reference_real(0.0395) * 247 * boost::math::constants::root_pi<reference_real>() *
-                                     sqrt(reference_real(fbar) / beta) / beta *
-                                     (boost::math::erfc(sqrt(t_lo)) - boost::math::erfc(sqrt(t_hi)));
-        const double error = relative_difference(r.value, exact);
+        const double error = relative_difference(r.value, eq8_in_fifty_digits(0.0395, 247, beta, lo, hi, fbar));
         if (error > worst) {
             worst = error;
             worst_t = t;
@@ -200,14 +204,10 @@ TEST(Eq8, SubnormalProductAndMeanForceTakeTheRootOfTheWorkingT) {
     for (double fbar : {1e-321, 1.5e-321, 2e-321, 3e-321, 5e-321}) {
         const auto r = crush_probability(sc, fbar);
         ASSERT_TRUE(std::isfinite(r.log_value)) << fbar;
-        const reference_real t_lo = reference_real(beta) * lo / fbar, t_hi = reference_real(beta) * hi / fbar;
-        const reference_real exact = reference_real(k) * reference_real(alpha) *
-                                     boost::math::constants::root_pi<reference_real>() *
-                                     sqrt(reference_real(fbar) / beta) / beta *
-                                     (boost::math::erfc(sqrt(t_lo)) - boost::math::erfc(sqrt(t_hi)));
-        const double error = static_cast<double>(abs(reference_real(r.log_value) - log(exact)));
+        const double error = crushprob_test::true_error(r, log(eq8_in_fifty_digits(k, alpha, beta, lo, hi, fbar)));
         EXPECT_LE(error, 16 * std::numeric_limits<double>::epsilon() * (1 + std::abs(r.log_value)))
-            << "F = " << fbar << ", t_lo = " << static_cast<double>(t_lo) << ", ln P = " << r.log_value;
+            << "F = " << fbar << ", t_lo = " << static_cast<double>(reference_real(beta) * lo / fbar)
+            << ", ln P = " << r.log_value;
     }
 }
 
