@@ -15,6 +15,7 @@
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/tabulated.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/interpolated_curve.hpp>
 #include <crushprob/paper.hpp>
 #include <crushprob/probability.hpp>
 #include <crushprob/size/sieve_table.hpp>

@@ -2065,13 +2065,11 @@ struct probability_curve {
     std::vector<bool> valid;
 };
 
-/// P at every mean force of `mean_forces` [N], into `curve`, whose arrays keep
-/// their storage when they already have the size: a caller computing many
-/// curves pays for no allocation (nor the first-touch page faults of fresh
-/// memory, about 15 ns per point of a 10⁵-point curve of Eq. 8) after the first.
-template <class Scene, class Real = typename Scene::real_type>
-void crush_probability_curve(const Scene& sc, const Eigen::Array<Real, Eigen::Dynamic, 1>& mean_forces,
-                             probability_curve<Real>& curve, const evaluation_options<Real>& options = {}) {
+namespace detail {
+
+/// The curve's arrays at the size of `mean_forces` (storage kept where it fits), its mean forces copied.
+template <class Real>
+void size_curve(const Eigen::Array<Real, Eigen::Dynamic, 1>& mean_forces, probability_curve<Real>& curve) {
     const Eigen::Index n = mean_forces.size();
     curve.mean_force = mean_forces;
     curve.value.resize(n);
@@ -2079,14 +2077,30 @@ void crush_probability_curve(const Scene& sc, const Eigen::Array<Real, Eigen::Dy
     curve.abs_error.resize(n);
     curve.evaluations.resize(static_cast<std::size_t>(n));
     curve.valid.resize(static_cast<std::size_t>(n));
-    for (Eigen::Index k = 0; k < n; ++k) {
-        const auto r = crush_probability(sc, Real(mean_forces[k]), options);
-        curve.value[k] = r.value;
-        curve.log_value[k] = r.log_value;
-        curve.abs_error[k] = r.abs_error;
-        curve.evaluations[static_cast<std::size_t>(k)] = r.evaluations;
-        curve.valid[static_cast<std::size_t>(k)] = r.valid;
-    }
+}
+
+/// One point's result as the curve's k-th.
+template <class Real>
+void store_point(const probability_result<Real>& r, Eigen::Index k, probability_curve<Real>& curve) {
+    curve.value[k] = r.value;
+    curve.log_value[k] = r.log_value;
+    curve.abs_error[k] = r.abs_error;
+    curve.evaluations[static_cast<std::size_t>(k)] = r.evaluations;
+    curve.valid[static_cast<std::size_t>(k)] = r.valid;
+}
+
+}  // namespace detail
+
+/// P at every mean force of `mean_forces` [N], into `curve`, whose arrays keep
+/// their storage when they already have the size: a caller computing many
+/// curves pays for no allocation (nor the first-touch page faults of fresh
+/// memory, about 15 ns per point of a 10⁵-point curve of Eq. 8) after the first.
+template <class Scene, class Real = typename Scene::real_type>
+void crush_probability_curve(const Scene& sc, const Eigen::Array<Real, Eigen::Dynamic, 1>& mean_forces,
+                             probability_curve<Real>& curve, const evaluation_options<Real>& options = {}) {
+    detail::size_curve(mean_forces, curve);
+    for (Eigen::Index k = 0; k < mean_forces.size(); ++k)
+        detail::store_point(crush_probability(sc, Real(mean_forces[k]), options), k, curve);
 }
 
 /// P at every mean force of `mean_forces` [N].
