@@ -190,6 +190,7 @@ private:
             curve_.log_value[k] = log_value;
             curve_.value[k] = value;
             curve_.abs_error[k] = panel.rel_error * value;
+            curve_.rel_error[k] = panel.rel_error;
             // The panel's evaluations dealt out so that the curve's sum is their total.
             const std::size_t before = (p - first) * panel.evaluations / count;
             curve_.evaluations[static_cast<std::size_t>(k)] = (p - first + 1) * panel.evaluations / count - before;

@@ -2056,8 +2056,12 @@ struct probability_curve {
     /// \var abs_error
     /// Estimated absolute error of value at each point (probability_result::abs_error).
 
+    /// \var rel_error
+    /// Estimated relative error of value at each point, the absolute error of
+    /// log_value (probability_result::rel_error): meaningful where value underflows.
+
     /// The mean forces F̄ [N] of the points, as given.
-    Eigen::Array<Real, Eigen::Dynamic, 1> mean_force, value, log_value, abs_error;
+    Eigen::Array<Real, Eigen::Dynamic, 1> mean_force, value, log_value, abs_error, rel_error;
     /// Number of model evaluations each point cost.
     std::vector<std::size_t> evaluations;
     /// Whether each point is valid (probability_result::valid: every model inside
@@ -2075,6 +2079,7 @@ void size_curve(const Eigen::Array<Real, Eigen::Dynamic, 1>& mean_forces, probab
     curve.value.resize(n);
     curve.log_value.resize(n);
     curve.abs_error.resize(n);
+    curve.rel_error.resize(n);
     curve.evaluations.resize(static_cast<std::size_t>(n));
     curve.valid.resize(static_cast<std::size_t>(n));
 }
@@ -2085,6 +2090,7 @@ void store_point(const probability_result<Real>& r, Eigen::Index k, probability_
     curve.value[k] = r.value;
     curve.log_value[k] = r.log_value;
     curve.abs_error[k] = r.abs_error;
+    curve.rel_error[k] = r.rel_error;
     curve.evaluations[static_cast<std::size_t>(k)] = r.evaluations;
     curve.valid[static_cast<std::size_t>(k)] = r.valid;
 }

@@ -57,7 +57,7 @@ crushprob::probability_result<double> point_of(const crushprob::probability_curv
     r.value = curve.value[k];
     r.log_value = curve.log_value[k];
     r.abs_error = curve.abs_error[k];
-    r.rel_error = curve.abs_error[k] / curve.value[k];
+    r.rel_error = curve.rel_error[k];
     r.valid = curve.valid[static_cast<std::size_t>(k)];
     return r;
 }
@@ -226,7 +226,7 @@ TEST(InterpolatedCurve, PointsOutsideADomainAreTakenOneByOneWithTheirFlags) {
     for (Eigen::Index k = 0; k < fbars.size(); ++k) {
         const auto r = crush_probability(eq8<double>(), fbars[k], options(1e-9));
         EXPECT_EQ(interpolated.valid[static_cast<std::size_t>(k)], r.valid) << fbars[k];
-        EXPECT_LE(std::abs(interpolated.log_value[k] - r.log_value), std::max(interpolated.abs_error[k] / interpolated.value[k], 1e-9))
+        EXPECT_LE(std::abs(interpolated.log_value[k] - r.log_value), std::max(interpolated.rel_error[k], 1e-9))
             << fbars[k];
         if (!r.valid) {
             EXPECT_EQ(interpolated.log_value[k], r.log_value) << fbars[k];
@@ -277,7 +277,7 @@ TEST(InterpolatedCurve, LongDoubleCurvesInterpolateToo) {
     const auto reference = eq7<reference_real>();
     for (Eigen::Index k = 0; k < 400; k += 37) {
         const reference_real truth = closed_form(reference, reference_real(fbars[k]));
-        EXPECT_LE(std::abs(static_cast<long double>(reference_real(curve.log_value[k]) - truth)), curve.abs_error[k] / curve.value[k])
+        EXPECT_LE(std::abs(static_cast<long double>(reference_real(curve.log_value[k]) - truth)), curve.rel_error[k])
             << static_cast<double>(fbars[k]);
     }
 }
