@@ -12,6 +12,11 @@
 // of the per-round ratios is printed. The machine's speed drifts by up to half
 // within a run; a drift slower than a round falls on both sides of its ratio.
 //
+// A second table times curves of --curve-points F̄ (10⁵) filled by
+// crush_probability_curve_interpolated at each tolerance, beside the baseline's
+// single points, with their error at 30 of their points and their evaluations
+// per point.
+//
 // The 50-digit references are slow to compute; they are cached in FILE
 // (default crushprob_bench_references.txt in the working directory), keyed by
 // scene and F̄, and recomputed only for keys the file lacks.
@@ -20,6 +25,7 @@
 #include <crushprob/force/exponential_tail.hpp>
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/interpolated_curve.hpp>
 #include <crushprob/probability.hpp>
 #include <crushprob/size/uniform_radius.hpp>
 #include <crushprob/strength/callable.hpp>
@@ -371,6 +377,50 @@ void add_curve(const std::string& name, const Scene& scene, double last_fbar, lo
     })->Repetitions(3)->ReportAggregatesOnly(true)->Iterations(1);
 }
 
+/// Interpolated curves (crush_probability_curve_interpolated) of `points` F̄ from
+/// 10 N to `last_fbar` at every tolerance: their time per point beside the
+/// baseline's single points of the same scene and tolerance, their error at 30
+/// of their points (at odd multiples of a sixtieth of the span, unrelated to the
+/// nodes) against the 50-digit references, and their evaluations per point.
+struct interpolated_row {
+    std::string scene;
+    double tolerance = 0, error = 0, evaluations = 0, ns = 0;
+    long points = 0;
+};
+std::vector<interpolated_row> interpolated_rows;
+
+template <class Scene, class LogReference>
+void add_interpolated_curve(const std::string& name, const std::string& reference_key, const Scene& scene, double last_fbar,
+                            LogReference&& log_reference, long points, reference_cache& cache) {
+    const Eigen::ArrayXd fbars = Eigen::ArrayXd::LinSpaced(points, 10, last_fbar);
+    for (double tol : tolerances) {
+        interpolated_row r;
+        r.scene = name;
+        r.tolerance = tol;
+        r.points = points;
+        crushprob::evaluation_options<double> options;
+        options.relative_tolerance = tol;
+        const auto curve = crushprob::crush_probability_curve_interpolated(scene, fbars, options);
+        for (std::size_t e : curve.evaluations) r.evaluations += double(e);
+        r.evaluations /= double(points);
+        for (long j = 0; j < 30; ++j) {
+            const Eigen::Index k = Eigen::Index((2 * j + 1) * (points - 1) / 60);
+            r.error = std::max(r.error, error_against(curve.value[k], curve.log_value[k], cache.get(reference_key, fbars[k], log_reference)));
+        }
+        interpolated_rows.push_back(r);
+        char label[96];
+        std::snprintf(label, sizeof label, "%s/tol:%.0e/interpolated_curve", name.c_str(), tol);
+        benchmark::RegisterBenchmark(label, [scene, fbars, options](benchmark::State& state) {
+            crushprob::probability_curve<double> curve;
+            for (auto _ : state) {
+                crushprob::crush_probability_curve_interpolated(scene, fbars, curve, options);
+                benchmark::DoNotOptimize(curve.value.sum());
+            }
+            state.counters["points"] = double(fbars.size());
+        })->Repetitions(5)->ReportAggregatesOnly(true)->MinTime(0.05);
+    }
+}
+
 /// Keeps the median CPU time per point of every benchmark (CPU time: the machine is shared).
 class table_reporter : public benchmark::ConsoleReporter {
 public:
@@ -399,6 +449,12 @@ void take_medians(const table_reporter& reporter) {
         };
         r.ns = find("/crushprob");
         r.baseline_ns = find("/gsl_nested");
+    }
+    for (auto& r : interpolated_rows) {
+        char label[96];
+        std::snprintf(label, sizeof label, "%s/tol:%.0e/interpolated_curve", r.scene.c_str(), r.tolerance);
+        auto it = reporter.ns_per_point.find(label);
+        r.ns = it == reporter.ns_per_point.end() ? std::nan("") : it->second;
     }
 }
 
@@ -495,6 +551,31 @@ void print_table(const table_reporter& reporter) {
     }
 }
 
+/// The interpolated curves against the baseline's single points: at the same
+/// tolerance, and at equal or better error (the cheapest interpolated row of the
+/// scene whose error is no larger than the baseline's).
+void print_interpolated_table() {
+    std::printf("\n| scene | tol | curve points | ns/point | error | evaluations/point | baseline ns/point | baseline error |"
+                " speed-up | speed-up at ≤ baseline error |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const auto& c : interpolated_rows) {
+        const row* single = nullptr;
+        for (const auto& r : rows)
+            if (r.scene == c.scene && r.tolerance == c.tolerance) single = &r;
+        if (!single) continue;
+        const interpolated_row* partner = nullptr;
+        for (const auto& other : interpolated_rows)
+            if (other.scene == c.scene && other.error <= single->baseline_error && (!partner || other.ns < partner->ns)) partner = &other;
+        char equal[48] = "none";
+        if (partner == &c)
+            std::snprintf(equal, sizeof equal, "%.0f×", single->baseline_ns / c.ns);
+        else if (partner)
+            std::snprintf(equal, sizeof equal, "%.0f× at tol %.0e", single->baseline_ns / partner->ns, partner->tolerance);
+        std::printf("| %s | %.0e | %ld | %.4g | %.1e | %.3f | %.4g | %.1e | %.0f× | %s |\n", c.scene.c_str(), c.tolerance, c.points,
+                    c.ns, c.error, c.evaluations, single->baseline_ns, single->baseline_error, single->baseline_ns / c.ns, equal);
+    }
+}
+
 settings parse_own_flags(int& argc, char** argv) {
     settings s;
     int kept = 1;
@@ -570,11 +651,22 @@ int main(int argc, char** argv) {
     add_curve("eq13_weibull", eq13_scene<double>(), 300, s.curve_points / 10);
     add_curve("callables", callable_scene(), 300, s.curve_points);
 
+    add_interpolated_curve("eq7", "eq7", eq7_scene<double>(), 300, eq7_reference, s.curve_points, cache);
+    add_interpolated_curve("eq7_normalised", "eq7_normalised", eq7_normalised_scene<double>(), 300,
+                           reference_of(&eq7_normalised_scene<reference_real>, "1e-30"), s.curve_points, cache);
+    add_interpolated_curve("eq8", "eq8", eq8_scene<double>(), 80, reference_of(&eq8_scene<reference_real>, "1e-30"), s.curve_points, cache);
+    add_interpolated_curve("eq15", "eq15", eq15_scene<double>(), 300, reference_of(&eq15_scene<reference_real>, "1e-30"), s.curve_points,
+                           cache);
+    add_interpolated_curve("eq13_weibull", "eq13_weibull", eq13_scene<double>(), 300, reference_of(&eq13_scene<reference_real>, "1e-18"),
+                           s.curve_points, cache);
+    add_interpolated_curve("callables", "eq7", callable_scene(), 300, eq7_reference, s.curve_points, cache);
+
     table_reporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     take_medians(reporter);
     measure_paired(s.paired_rounds);
     print_table(reporter);
+    print_interpolated_table();
     benchmark::Shutdown();
     return 0;
 }

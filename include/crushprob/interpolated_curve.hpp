@@ -9,7 +9,7 @@
 /// Lobatto points stands in for one quadrature per point. The degree doubles
 /// until the upper half of the series is below the tolerance's share, a panel
 /// that does not converge is halved, and a panel with too few points to repay
-/// its nodes takes its points one by one (docs/theory.md § 7).
+/// its nodes takes its points one by one (docs/theory.md § 8).
 
 #include <crushprob/core/chebyshev_series.hpp>
 #include <crushprob/core/error.hpp>
@@ -152,7 +152,7 @@ private:
             panel.series = chebyshev_series<Real>::interpolant(values);
             const Real upper_half = panel.series.tail_sum(n / 2);
             // The upper half's sum is the error of the degree-n/2 series and far
-            // above that of this one where the coefficients decay (theory.md § 7);
+            // above that of this one where the coefficients decay (theory.md § 8);
             // at the nodes' rounding it cannot fall further.
             if (upper_half <= (std::max)(Real(tolerance_ / 4), worst_rounding)) {
                 const Real truncated = panel.series.truncate(upper_half);
@@ -216,7 +216,7 @@ private:
 /// ln P at 17 to 65 Lobatto points (evaluated at a tolerance of tol/8) gives the
 /// points between them. Each point's abs_error bounds the series' error on its
 /// panel (its upper half, the coefficients dropped, the nodes' errors times the
-/// Lebesgue constant and the roundings; docs/theory.md § 7), so it may exceed
+/// Lebesgue constant and the roundings; docs/theory.md § 8), so it may exceed
 /// what crush_probability reports for the same point. `evaluations` deals each
 /// panel's evaluations out over its points (0, 1 or more each), so that their
 /// sum over the curve is what it cost. Points a panel would not repay

@@ -5,7 +5,7 @@
 /// Chebyshev interpolation at the Chebyshev–Lobatto points t_j = cos(jπ/n),
 /// j = 0..n: the series Σ c_k T_k of the polynomial through given values, its
 /// evaluation by Clenshaw's recurrence, and the Lebesgue constant that bounds
-/// how errors of the values spread into the polynomial (docs/theory.md § 7).
+/// how errors of the values spread into the polynomial (docs/theory.md § 8).
 ///
 /// The points of degree n are every other point of degree 2n, so a caller that
 /// doubles the degree evaluates only the n new ones.
