@@ -1,9 +1,11 @@
 // crushprob: the command-line face of the library.
-//   crushprob curve SCENE.json --fbar 10,20,80 [--tol 1e-12]
-//   crushprob curve SCENE.json --fbar-range 10:300:100 [--tol 1e-12]
+//   crushprob curve SCENE.json --fbar 10,20,80 [--tol 1e-12] [--interpolate]
+//   crushprob curve SCENE.json --fbar-range 10:300:100 [--tol 1e-12] [--interpolate]
 // prints CSV: F_mean,P,log10_P,abs_error,evaluations,valid
-//   crushprob bench SCENE.json --fbar-range 10:300:100000 [--tol 1e-12]
+//   crushprob bench SCENE.json --fbar-range 10:300:100000 [--tol 1e-12] [--interpolate]
 // times P over the grid and prints ns per point and evaluations per point.
+// --interpolate fills the points by crush_probability_curve_interpolated
+// (docs/theory.md § 8) instead of one evaluation each.
 
 #include <crushprob/io/scene_file.hpp>
 
@@ -48,23 +50,36 @@ std::vector<double> range_points(const range_spec& r) {
 /// of the process, not wall time, so that other jobs on the machine count less;
 /// as many passes (up to 5) as fit in about two seconds after the first.
 void run_bench(const crushprob::io::scene_description& scene, const std::vector<double>& fbar,
-               const crushprob::evaluation_options<double>& options, const std::string& path) {
+               const crushprob::evaluation_options<double>& options, const std::string& path, bool interpolate) {
     std::size_t evaluations = 0, invalid = 0;
     double worst_error = 0;
     std::vector<double> seconds;
+    const Eigen::ArrayXd grid = Eigen::Map<const Eigen::ArrayXd>(fbar.data(), Eigen::Index(fbar.size()));
+    crushprob::probability_curve<double> curve;
     auto pass = [&](bool record) {
         double sink = 0;
         const std::clock_t start = std::clock();
-        for (double f : fbar) {
-            const auto r = crushprob::io::crush_probability(scene, f, options);
-            sink += r.log_value;
-            if (record) {
-                evaluations += r.evaluations;
-                invalid += !r.valid;
-                worst_error = std::max(worst_error, r.rel_error);
+        if (interpolate) {
+            crushprob::io::crush_probability_curve_interpolated(scene, grid, curve, options);
+            sink += curve.log_value.sum();
+        } else {
+            for (double f : fbar) {
+                const auto r = crushprob::io::crush_probability(scene, f, options);
+                sink += r.log_value;
+                if (record) {
+                    evaluations += r.evaluations;
+                    invalid += !r.valid;
+                    worst_error = std::max(worst_error, r.rel_error);
+                }
             }
         }
         seconds.push_back(double(std::clock() - start) / CLOCKS_PER_SEC);
+        if (record && interpolate)
+            for (Eigen::Index k = 0; k < grid.size(); ++k) {
+                evaluations += curve.evaluations[std::size_t(k)];
+                invalid += !curve.valid[std::size_t(k)];
+                worst_error = std::max(worst_error, curve.rel_error[k]);
+            }
         return sink;
     };
     double sink = pass(true);
@@ -73,10 +88,10 @@ void run_bench(const crushprob::io::scene_description& scene, const std::vector<
     std::sort(seconds.begin(), seconds.end());
     const double median = seconds[seconds.size() / 2];
     const double n = double(fbar.size());
-    std::printf("scene: %s\npoints: %zu (F_mean %g to %g N)\ntolerance: %g\n", path.c_str(), fbar.size(), fbar.front(),
-                fbar.back(), options.relative_tolerance);
+    std::printf("scene: %s\npoints: %zu (F_mean %g to %g N)\ntolerance: %g\ninterpolated: %s\n", path.c_str(), fbar.size(),
+                fbar.front(), fbar.back(), options.relative_tolerance, interpolate ? "yes" : "no");
     std::printf("ns_per_point: %.1f (median of %zu passes, CPU time)\n", median * 1e9 / n, seconds.size());
-    std::printf("evaluations_per_point: %.1f\n", double(evaluations) / n);
+    std::printf("evaluations_per_point: %.4g\n", double(evaluations) / n);
     std::printf("largest_estimated_rel_error: %.3g\ninvalid_points: %zu\n", worst_error, invalid);
     if (!std::isfinite(sink)) std::printf("note: some ln P are not finite\n");
 }
@@ -97,11 +112,15 @@ int main(int argc, char** argv) {
     auto* range = curve->add_option("--fbar-range", fbar_range, "FIRST:LAST:COUNT evenly spaced F_mean [N]");
     list->excludes(range);
     curve->add_option("--tol", tolerance, "requested relative tolerance of P")->capture_default_str();
+    bool interpolate = false;
+    const char* interpolate_help = "interpolate ln P in ln F_mean between Chebyshev nodes where the points repay it";
+    curve->add_flag("--interpolate", interpolate, interpolate_help);
 
     auto* bench = app.add_subcommand("bench", "time P(F_mean) of a scene: ns and model evaluations per point");
     bench->add_option("scene", scene_path, "scene file (JSON)")->required();
     bench->add_option("--fbar-range", fbar_range, "FIRST:LAST:COUNT evenly spaced F_mean [N]")->required();
     bench->add_option("--tol", tolerance, "requested relative tolerance of P")->capture_default_str();
+    bench->add_flag("--interpolate", interpolate, interpolate_help);
 
     CLI11_PARSE(app, argc, argv);
     try {
@@ -111,14 +130,25 @@ int main(int argc, char** argv) {
         crushprob::evaluation_options<double> options;
         options.relative_tolerance = tolerance;
         if (bench->parsed()) {
-            run_bench(scene, fbar, options, scene_path);
+            run_bench(scene, fbar, options, scene_path, interpolate);
             return 0;
         }
         std::printf("F_mean,P,log10_P,abs_error,evaluations,valid\n");
-        for (double f : fbar) {
-            const auto r = crushprob::io::crush_probability(scene, f, options);
-            std::printf("%.17g,%.17g,%.17g,%.17g,%zu,%s\n", f, r.value, r.log_value / std::log(10.0), r.abs_error,
-                        r.evaluations, r.valid ? "true" : "false");
+        auto print = [](double f, double value, double log_value, double abs_error, std::size_t evaluations, bool valid) {
+            std::printf("%.17g,%.17g,%.17g,%.17g,%zu,%s\n", f, value, log_value / std::log(10.0), abs_error, evaluations,
+                        valid ? "true" : "false");
+        };
+        if (interpolate) {
+            const Eigen::ArrayXd grid = Eigen::Map<const Eigen::ArrayXd>(fbar.data(), Eigen::Index(fbar.size()));
+            crushprob::probability_curve<double> c;
+            crushprob::io::crush_probability_curve_interpolated(scene, grid, c, options);
+            for (Eigen::Index k = 0; k < grid.size(); ++k)
+                print(grid[k], c.value[k], c.log_value[k], c.abs_error[k], c.evaluations[std::size_t(k)], c.valid[std::size_t(k)]);
+        } else {
+            for (double f : fbar) {
+                const auto r = crushprob::io::crush_probability(scene, f, options);
+                print(f, r.value, r.log_value, r.abs_error, r.evaluations, r.valid);
+            }
         }
     } catch (const std::exception& error) {
         std::fprintf(stderr, "%s\n", error.what());

@@ -19,6 +19,16 @@ add_test(NAME cli_curve_fig9_eq15 COMMAND ${cli} curve ${scenes}/fig9_eq15.json 
 set_tests_properties(cli_curve_fig9_eq15 PROPERTIES PASS_REGULAR_EXPRESSION
   "\n20,7\\.951490597876[0-9]*e-14,[^\n]*,true\n40,1\\.926931476530[0-9]*e-07,")
 
+# --interpolate: the same curve from Chebyshev series of ln P (docs/theory.md § 8);
+# 200 points repay a panel's nodes, and agree with the points themselves to the tolerance;
+# the bench's 20000 points cost well under one evaluation each.
+add_test(NAME cli_curve_fig9_eq15_interpolated COMMAND ${cli} curve ${scenes}/fig9_eq15.json --fbar-range 20:40:200 --interpolate)
+set_tests_properties(cli_curve_fig9_eq15_interpolated PROPERTIES PASS_REGULAR_EXPRESSION
+  "^F_mean,P,log10_P,abs_error,evaluations,valid\n20,7\\.95149059787[0-9]*e-14,[^\n]*,true\n")
+add_test(NAME cli_bench_fig9_eq15_interpolated COMMAND ${cli} bench ${scenes}/fig9_eq15.json --fbar-range 10:300:20000 --interpolate)
+set_tests_properties(cli_bench_fig9_eq15_interpolated PROPERTIES PASS_REGULAR_EXPRESSION
+  "interpolated: yes\n.*evaluations_per_point: 0\\.[0-9]+\n.*invalid_points: 0\n")
+
 # log10_P stays exact where P underflows a double. By hand: ln P ≈ ln(kα/β) + ½ ln(F̄/β)
 # − t − ½ ln t with t = βΦ_min/F̄ = 603200, i.e. ln P ≈ −603209.8 and log10 P ≈ −261970.7.
 add_test(NAME cli_curve_log10_below_underflow COMMAND ${cli} curve ${scenes}/fig6_eq8.json --fbar 0.001)

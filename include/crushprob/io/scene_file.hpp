@@ -14,6 +14,7 @@
 #include <crushprob/force/exponential_tail.hpp>
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/interpolated_curve.hpp>
 #include <crushprob/probability.hpp>
 #include <crushprob/size/uniform_radius.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>
@@ -23,6 +24,7 @@
 #include <crushprob/strength/weibull.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -234,25 +236,49 @@ inline scene_description read_scene_file(const std::string& path) {
     }
 }
 
-/// P(F̄) of a run-time scene at the mean maximum contact force `mean_force`
-/// [N, > 0], as crushprob::crush_probability with `options`. parse_scene has
-/// rejected size-dependent models without a size model; a description built
-/// by hand is checked here too (scene_error naming `size`).
-inline probability_result<double> crush_probability(const scene_description& scene, double mean_force,
-                                                    const evaluation_options<double>& options = {}) {
+namespace detail {
+
+/// `action(scene)` on the compile-time scene of a run-time description, as a
+/// Result. parse_scene has rejected size-dependent models without a size
+/// model; a description built by hand is checked here too (scene_error naming
+/// `size`).
+template <class Result, class Action>
+Result with_scene(const scene_description& scene, Action&& action) {
     return std::visit(
-        [&](const auto& force, const auto& strength, const auto& size) -> probability_result<double> {
+        [&](const auto& force, const auto& strength, const auto& size) -> Result {
             using Force = std::decay_t<decltype(force)>;
             using Strength = std::decay_t<decltype(strength)>;
             using Size = std::decay_t<decltype(size)>;
             if constexpr (crushprob::detail::needs_size_integral<Force, Strength> &&
                           std::is_same_v<Size, no_size_model>) {
-                detail::field_reader::fail("size", "is missing: this force or strength model depends on grain size");
+                field_reader::fail("size", "is missing: this force or strength model depends on grain size");
             } else {
-                return crushprob::crush_probability(make_scene(force, strength, size), mean_force, options);
+                return action(make_scene(force, strength, size));
             }
         },
         scene.force, scene.strength, scene.size);
+}
+
+}  // namespace detail
+
+/// P(F̄) of a run-time scene at the mean maximum contact force `mean_force`
+/// [N, > 0], as crushprob::crush_probability with `options`.
+/// \throws scene_error naming `size` for a size-dependent model without a size model
+inline probability_result<double> crush_probability(const scene_description& scene, double mean_force,
+                                                    const evaluation_options<double>& options = {}) {
+    return detail::with_scene<probability_result<double>>(
+        scene, [&](const auto& sc) { return crushprob::crush_probability(sc, mean_force, options); });
+}
+
+/// P of a run-time scene at every mean force of `mean_forces` [N], into `curve`,
+/// as crushprob::crush_probability_curve_interpolated with `options`.
+/// \throws scene_error naming `size` as crush_probability does; invalid_parameter
+/// naming `mean_forces[k]` for a point that is not positive and finite
+inline void crush_probability_curve_interpolated(const scene_description& scene, const Eigen::ArrayXd& mean_forces,
+                                                 probability_curve<double>& curve, const evaluation_options<double>& options = {}) {
+    detail::with_scene<void>(scene, [&](const auto& sc) {
+        crushprob::crush_probability_curve_interpolated(sc, mean_forces, curve, options);
+    });
 }
 
 }  // namespace crushprob::io
