@@ -13,6 +13,7 @@
 #include <crushprob/strength/callable.hpp>
 #include <crushprob/strength/weibull_characteristic_stress.hpp>
 
+#include <crushprob_allocation_counter.hpp>
 #include <crushprob_test_support.hpp>
 
 #include <algorithm>
@@ -280,4 +281,22 @@ TEST(InterpolatedCurve, LongDoubleCurvesInterpolateToo) {
         EXPECT_LE(std::abs(static_cast<long double>(reference_real(curve.log_value[k]) - truth)), curve.rel_error[k])
             << static_cast<double>(fbars[k]);
     }
+}
+
+TEST(InterpolatedCurve, AllocatesPerPanelNotPerPoint) {
+    // The order of the points, their ln F̄ and each panel's series allocate; a
+    // point must not. 10 times the points, refilled in place, costs no more
+    // allocations than twice as many panels would.
+    auto count = [](Eigen::Index points) {
+        const Eigen::ArrayXd fbars = Eigen::ArrayXd::LinSpaced(points, 10, 300);
+        crushprob::probability_curve<double> curve;
+        crushprob::crush_probability_curve_interpolated(eq15<double>(), fbars, curve, options(1e-9));
+        const long before = crushprob_test::allocations.load();
+        crushprob::crush_probability_curve_interpolated(eq15<double>(), fbars, curve, options(1e-9));
+        return crushprob_test::allocations.load() - before;
+    };
+    const long few = count(10000), many = count(100000);
+    EXPECT_GT(few, 0);
+    EXPECT_LE(many, 2 * few);
+    EXPECT_LT(many, 1000);
 }
