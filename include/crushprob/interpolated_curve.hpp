@@ -67,8 +67,8 @@ public:
                 return log_force_[static_cast<std::size_t>(a)] < log_force_[static_cast<std::size_t>(b)];
             });
         tolerance_ = options.relative_tolerance;
-        // Below 4ε the nodes cannot be asked for their share: every point is then
-        // evaluated as such.
+        // Below 32ε the nodes cannot be asked for their share, tol/8, which
+        // require_tolerance bounds by 4ε: every point is then evaluated as such.
         const Real floor = 4 * boost::math::tools::epsilon<Real>();
         interpolate_ = tolerance_ / 8 >= floor;
         node_options_.relative_tolerance = interpolate_ ? Real(tolerance_ / 8) : tolerance_;
@@ -93,31 +93,35 @@ private:
                           "must be positive and finite", format_value(value));
     }
 
-    void one_by_one(std::size_t first, std::size_t last) {
+    /// `carried`: evaluations of rejected panels over these points, charged to
+    /// the first of them so that the curve's sum is its whole cost.
+    void one_by_one(std::size_t first, std::size_t last, std::size_t carried = 0) {
         for (std::size_t p = first; p < last; ++p) {
             const Eigen::Index k = order_[p];
             store_point(crush_probability(scene_, Real(mean_forces_[k]), point_options_), k, curve_);
         }
+        curve_.evaluations[static_cast<std::size_t>(order_[first])] += carried;
     }
 
     /// The points at positions [first, last): a panel over their span, halved
     /// where its series does not converge, one by one where it would not pay.
-    void fill(std::size_t first, std::size_t last) {
+    void fill(std::size_t first, std::size_t last, std::size_t carried = 0) {
         const std::size_t count = last - first;
         const Real lo = s_at(first), hi = s_at(last - 1);
         // A panel costs its 17 nodes at least: below twice that, the points are
         // cheaper one by one; so is a span too narrow to map onto [−1, 1].
         const Real eps = boost::math::tools::epsilon<Real>();
         const bool too_narrow = !(hi - lo > 64 * eps * (1 + (hi < 0 ? -hi : hi)));
-        if (count < 2 * (interpolation_first_degree + 1) || too_narrow) return one_by_one(first, last);
+        if (count < 2 * (interpolation_first_degree + 1) || too_narrow) return one_by_one(first, last, carried);
         log_probability_panel<Real> panel;
+        panel.evaluations = carried;
         if (fit(lo, hi, count, panel)) return evaluate(first, last, panel);
         // Halve at the middle of the span; each half needs 17 nodes of its own.
         const Real middle = (lo + hi) / 2;
         std::size_t split = first;
         while (split < last && s_at(split) <= middle) ++split;
-        if (split == first || split == last) return one_by_one(first, last);
-        fill(first, split);
+        if (split == first || split == last) return one_by_one(first, last, panel.evaluations);
+        fill(first, split, panel.evaluations);
         fill(split, last);
     }
 

@@ -270,13 +270,15 @@ TEST(InterpolatedCurve, BadPointsAndTolerancesAreNamedBeforeAnyEvaluation) {
 
 TEST(InterpolatedCurve, LongDoubleCurvesInterpolateToo) {
     using ArrayL = Eigen::Array<long double, Eigen::Dynamic, 1>;
-    const ArrayL fbars = ArrayL::LinSpaced(400, 10, 300);
+    const ArrayL fbars = ArrayL::LinSpaced(3000, 10, 300);
     const auto curve = crushprob::crush_probability_curve_interpolated(eq7<long double>(), fbars, options<long double>(1e-15L));
-    std::size_t spent = 0;
+    const auto pointwise = crushprob::crush_probability_curve(eq7<long double>(), fbars, options<long double>(1e-15L));
+    std::size_t spent = 0, pointwise_spent = 0;
     for (std::size_t e : curve.evaluations) spent += e;
-    EXPECT_LT(spent, std::size_t(400));
+    for (std::size_t e : pointwise.evaluations) pointwise_spent += e;
+    EXPECT_LT(spent, pointwise_spent / 3);
     const auto reference = eq7<reference_real>();
-    for (Eigen::Index k = 0; k < 400; k += 37) {
+    for (Eigen::Index k = 0; k < 3000; k += 97) {
         const reference_real truth = closed_form(reference, reference_real(fbars[k]));
         EXPECT_LE(std::abs(static_cast<long double>(reference_real(curve.log_value[k]) - truth)), curve.rel_error[k])
             << static_cast<double>(fbars[k]);
@@ -299,4 +301,31 @@ TEST(InterpolatedCurve, AllocatesPerPanelNotPerPoint) {
     EXPECT_GT(few, 0);
     EXPECT_LE(many, 2 * few);
     EXPECT_LT(many, 1000);
+}
+
+TEST(InterpolatedCurve, EvaluationsSumToWhatTheCurveCost) {
+    // Every evaluation the curve ran, rejected panels' nodes included, is some
+    // point's: counted by a force whose every call is tallied.
+    std::size_t calls = 0;
+    auto force = crushprob::make_callable_force<double>([&calls](double f) {
+        ++calls;
+        return std::exp(53 * std::log(f + 2.6) - 15 * f - 54);
+    });
+    const auto strength = crushprob::paper::eq3_strength<double, as_double>();
+    const auto scene = crushprob::make_scene(force, strength);
+    // 10 N to 1e4 N: ln P falls to −150 at 10 N and saturates above 1000 N, so some panels are rejected.
+    const Eigen::ArrayXd fbars = Eigen::exp(Eigen::ArrayXd::LinSpaced(3000, std::log(10.0), std::log(1e4)));
+    const auto curve = crushprob::crush_probability_curve_interpolated(scene, fbars, options(1e-9));
+    std::size_t reported = 0;
+    for (std::size_t e : curve.evaluations) reported += e;
+    // A single point's count leaves out the two calls that set its scale (183
+    // calls for 181 counted at 10 N), so the tally may exceed the count by
+    // twice the points and nodes evaluated, no more; rejected panels' nodes,
+    // left out, were a third of the calls here.
+    EXPECT_LE(reported, calls);
+    EXPECT_GE(double(reported), 0.98 * double(calls));
+    double one_by_one = 0;
+    for (Eigen::Index k = 0; k < fbars.size(); k += 100) one_by_one += double(crush_probability(scene, fbars[k], options(1e-9)).evaluations);
+    // every 100th point, times 100, is the pointwise curve's cost
+    EXPECT_LT(double(reported), one_by_one * 100 / 5) << "not interpolated";
 }
