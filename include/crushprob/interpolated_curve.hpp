@@ -72,6 +72,7 @@ public:
         const Real floor = 4 * boost::math::tools::epsilon<Real>();
         interpolate_ = tolerance_ / 8 >= floor;
         node_options_.relative_tolerance = interpolate_ ? Real(tolerance_ / 8) : tolerance_;
+        node_budget_ = static_cast<std::size_t>(n) / 2;
     }
 
     void run() {
@@ -112,10 +113,13 @@ private:
         // cheaper one by one; so is a span too narrow to map onto [−1, 1].
         const Real eps = boost::math::tools::epsilon<Real>();
         const bool too_narrow = !(hi - lo > 64 * eps * (1 + (hi < 0 ? -hi : hi)));
-        if (count < 2 * (interpolation_first_degree + 1) || too_narrow) return one_by_one(first, last, carried);
+        const bool over_budget = rejected_nodes_ + interpolation_first_degree + 1 > node_budget_;
+        if (count < 2 * (interpolation_first_degree + 1) || too_narrow || over_budget) return one_by_one(first, last, carried);
         log_probability_panel<Real> panel;
         panel.evaluations = carried;
-        if (fit(lo, hi, count, panel)) return evaluate(first, last, panel);
+        std::size_t nodes = 0;
+        if (fit(lo, hi, count, panel, nodes)) return evaluate(first, last, panel);
+        rejected_nodes_ += nodes;
         // Halve at the middle of the span; each half needs 17 nodes of its own.
         const Real middle = (lo + hi) / 2;
         std::size_t split = first;
@@ -127,9 +131,10 @@ private:
 
     /// ln P at the Lobatto points of [lo, hi], the degree doubled from 16 until
     /// the series converges: true with the panel, false where it does not by
-    /// degree 64, where doubling would cost more nodes than half the points left,
-    /// or where a node is invalid (outside a model's domain, or P = 0 or > 1).
-    bool fit(const Real& lo, const Real& hi, std::size_t points, log_probability_panel<Real>& panel) {
+    /// degree 64, where doubling would cost more nodes than half the points left
+    /// or overrun the budget of rejected nodes, or where a node is invalid
+    /// (outside a model's domain, or P = 0 or > 1). `nodes` counts those evaluated.
+    bool fit(const Real& lo, const Real& hi, std::size_t points, log_probability_panel<Real>& panel, std::size_t& nodes) {
         using std::abs;
         using std::exp;
         panel.mid = (lo + hi) / 2;
@@ -143,6 +148,7 @@ private:
             // The end nodes are the span's ends exactly.
             const Real s = j == 0 ? hi : (j == degree ? lo : Real(panel.mid + panel.half * t));
             const auto r = crush_probability(scene_, Real(exp(s)), node_options_);
+            ++nodes;
             panel.evaluations += r.evaluations;
             if (!r.valid || !(boost::math::isfinite)(r.log_value)) return false;
             value = r.log_value;
@@ -169,7 +175,10 @@ private:
                 panel.rel_error = upper_half + truncated + node_share + argument + recurrence;
                 return true;
             }
-            if (n == interpolation_last_degree || 2 * n > points) return false;
+            // Doubling adds n nodes: not where they would exceed half the points,
+            // nor where, if this panel failed after all, the nodes of rejected
+            // panels would pass their budget.
+            if (n == interpolation_last_degree || 2 * n > points || rejected_nodes_ + nodes + n > node_budget_) return false;
             // The points of degree 2n: the old ones at even j, n new ones at odd j.
             std::vector<Real> doubled(2 * n + 1);
             for (std::size_t j = 0; j <= n; ++j) doubled[2 * j] = values[j];
@@ -208,6 +217,9 @@ private:
     evaluation_options<Real> point_options_, node_options_;
     Real tolerance_ = 0;
     bool interpolate_ = false;
+    // Nodes of panels rejected so far, and their budget, half the points: so a
+    // curve whose series never converge costs at most about 1.5 times its points.
+    std::size_t rejected_nodes_ = 0, node_budget_ = 0;
     std::vector<Real> log_force_;
     std::vector<Eigen::Index> order_;
 };
@@ -227,7 +239,10 @@ private:
 /// (fewer than 34 in it, or a span where the series does not converge within
 /// 65 nodes and cannot be halved usefully, or where a node is invalid) are
 /// evaluated one by one, exactly as crush_probability_curve does; so are all
-/// points when the tolerance is below 32ε.
+/// points when the tolerance is below 32ε, and the remaining points once the
+/// nodes of rejected panels reach half the points (a curve whose series never
+/// converge costs at most about 1.5 times its points one by one). An exception
+/// from an evaluation at a node propagates, as one at a point would.
 /// \throws invalid_parameter naming `mean_forces[k]` for a point that is not
 /// positive and finite, or for a tolerance outside [4ε, 1), before any evaluation
 template <class Scene, class Real = typename Scene::real_type>

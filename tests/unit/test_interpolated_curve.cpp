@@ -329,3 +329,23 @@ TEST(InterpolatedCurve, EvaluationsSumToWhatTheCurveCost) {
     // every 100th point, times 100, is the pointwise curve's cost
     EXPECT_LT(double(reported), one_by_one * 100 / 5) << "not interpolated";
 }
+
+TEST(InterpolatedCurve, SeriesThatDoNotConvergeCostAtMostHalfAgainTheirPoints) {
+    // At 1e-30 in 50 digits, 200 points of Eq. 7 from 10 N to 300 N: degree 64
+    // does not reach the tolerance on the span, and its halves would need more
+    // nodes than the points repay. The rejected panels' nodes stop at half the
+    // points; the points then come one by one, as accurate as ever.
+    const auto scene = eq7<reference_real>();
+    using ArrayR = Eigen::Array<reference_real, Eigen::Dynamic, 1>;
+    ArrayR fbars(200);
+    for (Eigen::Index k = 0; k < 200; ++k) fbars[k] = reference_real(10) + reference_real(290) * k / 199;
+    const auto tolerance = options(reference_real("1e-30"));
+    const auto curve = crushprob::crush_probability_curve_interpolated(scene, fbars, tolerance);
+    const auto pointwise = crushprob::crush_probability_curve(scene, fbars, tolerance);
+    std::size_t spent = 0, pointwise_spent = 0;
+    for (std::size_t e : curve.evaluations) spent += e;
+    for (std::size_t e : pointwise.evaluations) pointwise_spent += e;
+    EXPECT_LE(double(spent), 1.6 * double(pointwise_spent));
+    for (Eigen::Index k = 0; k < 200; k += 7)
+        EXPECT_LE(abs(curve.log_value[k] - pointwise.log_value[k]), reference_real("1e-30")) << static_cast<double>(fbars[k]);
+}
