@@ -21,12 +21,26 @@ namespace crushprob_test {
 inline std::atomic<long> allocations{0};
 }  // namespace crushprob_test
 
+// Every form that is paired with these deletes is replaced, the nothrow ones
+// too: std::stable_sort's buffer comes from nothrow new and goes back through
+// plain delete, which AddressSanitizer reports as a mismatch when only one of
+// the two is replaced.
 void* operator new(std::size_t size) {
     ++crushprob_test::allocations;
     if (void* p = std::malloc(size ? size : 1)) return p;
     throw std::bad_alloc();
 }
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+    ++crushprob_test::allocations;
+    return std::malloc(size ? size : 1);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 #endif
