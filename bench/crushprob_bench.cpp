@@ -383,7 +383,7 @@ void add_curve(const std::string& name, const Scene& scene, double last_fbar, lo
 /// of their points (at odd multiples of a sixtieth of the span, unrelated to the
 /// nodes) against the 50-digit references, and their evaluations per point.
 struct interpolated_row {
-    std::string scene;
+    std::string scene, label;  // label: the benchmark's name
     double tolerance = 0, error = 0, evaluations = 0, ns = 0;
     long points = 0;
 };
@@ -407,9 +407,10 @@ void add_interpolated_curve(const std::string& name, const std::string& referenc
             const Eigen::Index k = Eigen::Index((2 * j + 1) * (points - 1) / 60);
             r.error = std::max(r.error, error_against(curve.value[k], curve.log_value[k], cache.get(reference_key, fbars[k], log_reference)));
         }
-        interpolated_rows.push_back(r);
         char label[96];
         std::snprintf(label, sizeof label, "%s/tol:%.0e/interpolated_curve", name.c_str(), tol);
+        r.label = label;
+        interpolated_rows.push_back(r);
         benchmark::RegisterBenchmark(label, [scene, fbars, options](benchmark::State& state) {
             crushprob::probability_curve<double> curve;
             for (auto _ : state) {
@@ -451,9 +452,7 @@ void take_medians(const table_reporter& reporter) {
         r.baseline_ns = find("/gsl_nested");
     }
     for (auto& r : interpolated_rows) {
-        char label[96];
-        std::snprintf(label, sizeof label, "%s/tol:%.0e/interpolated_curve", r.scene.c_str(), r.tolerance);
-        auto it = reporter.ns_per_point.find(label);
+        auto it = reporter.ns_per_point.find(r.label);
         r.ns = it == reporter.ns_per_point.end() ? std::nan("") : it->second;
     }
 }

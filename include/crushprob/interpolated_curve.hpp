@@ -66,12 +66,11 @@ public:
             std::stable_sort(order_.begin(), order_.end(), [&](Eigen::Index a, Eigen::Index b) {
                 return log_force_[static_cast<std::size_t>(a)] < log_force_[static_cast<std::size_t>(b)];
             });
-        tolerance_ = options.relative_tolerance;
         // Below 32ε the nodes cannot be asked for their share, tol/8, which
         // require_tolerance bounds by 4ε: every point is then evaluated as such.
         const Real floor = 4 * boost::math::tools::epsilon<Real>();
-        interpolate_ = tolerance_ / 8 >= floor;
-        node_options_.relative_tolerance = interpolate_ ? Real(tolerance_ / 8) : tolerance_;
+        interpolate_ = options.relative_tolerance / 8 >= floor;
+        if (interpolate_) node_options_.relative_tolerance = options.relative_tolerance / 8;
         node_budget_ = static_cast<std::size_t>(n) / 2;
     }
 
@@ -153,7 +152,7 @@ private:
             if (!r.valid || !(boost::math::isfinite)(r.log_value)) return false;
             value = r.log_value;
             worst_node_error = (std::max)(worst_node_error, r.rel_error);
-            worst_rounding = (std::max)(worst_rounding, Real(64 * eps * (1 + abs(r.log_value))));
+            worst_rounding = (std::max)(worst_rounding, log_value_rounding(r.log_value));
             return true;
         };
         for (std::size_t j = 0; j <= n; ++j)
@@ -164,7 +163,7 @@ private:
             // The upper half's sum is the error of the degree-n/2 series and far
             // above that of this one where the coefficients decay (theory.md § 8);
             // at the nodes' rounding it cannot fall further.
-            if (upper_half <= (std::max)(Real(tolerance_ / 4), worst_rounding)) {
+            if (upper_half <= (std::max)(Real(point_options_.relative_tolerance / 4), worst_rounding)) {
                 const Real truncated = panel.series.truncate(upper_half);
                 const Real node_share = chebyshev_lebesgue_bound<Real>(n) * worst_node_error;
                 // Roundings: s = ln F̄ and its map to t, the nodes' exp(s), off by
@@ -215,7 +214,6 @@ private:
     const Eigen::Array<Real, Eigen::Dynamic, 1>& mean_forces_;
     probability_curve<Real>& curve_;
     evaluation_options<Real> point_options_, node_options_;
-    Real tolerance_ = 0;
     bool interpolate_ = false;
     // Nodes of panels rejected so far, and their budget, half the points: so a
     // curve whose series never converge costs at most about 1.5 times its points.

@@ -1082,20 +1082,27 @@ void add_break_crossings(index_cuts<Real>& cuts, const Force& force, const Stren
     }
 }
 
+/// The least error a result reports for ln P: ε|ln P| or so is the rounding of
+/// any ln P (the scale shift carries that absolute error, and model constants
+/// such as a normalised d are themselves rounded): measured against 50 digits
+/// (tests/unit/test_fast_paths.cpp) up to ~40ε(1 + |ln P|), so 64ε(1 + |ln P|).
+template <class Real>
+Real log_value_rounding(const Real& log_value) {
+    using std::abs;
+    const Real size = (boost::math::isfinite)(log_value) ? Real(abs(log_value)) : Real(0);
+    return 64 * boost::math::tools::epsilon<Real>() * (1 + size);
+}
+
 /// Fills the result from P (0: take e^{ln P}), ln P and the estimated relative error.
 template <class Real>
 void finish(probability_result<Real>& result, const Real& value, const Real& log_value, const Real& rel_error,
             const Real& rounding_error = Real(0)) {
-    using std::abs;
     using std::exp;
     result.log_value = log_value;
     result.value = value > 0 ? value : Real(exp(log_value));
     // A quadrature can report an error below rounding; ln P is never better than
-    // some ε times its own size (the scale shift carries that absolute error, and
-    // model constants such as a normalised d are themselves rounded): measured
-    // against 50 digits (tests/unit/test_fast_paths.cpp) up to ~40ε(1 + |ln P|).
-    const Real size = (boost::math::isfinite)(log_value) ? Real(abs(log_value)) : Real(0);
-    const Real rounding = 64 * boost::math::tools::epsilon<Real>() * (1 + size);
+    // some ε times its own size.
+    const Real rounding = log_value_rounding(log_value);
     // The quadrature's estimate, |K − G|, is the error of the embedded Gauss rule
     // and far above that of the Kronrod result it returns once converged: the
     // larger of it and the rounding bounds, not their sum, is what is reported.

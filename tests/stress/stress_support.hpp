@@ -56,14 +56,19 @@ struct exponential_tail_params { double alpha, beta, f_min; };
 struct power_law_params { double k, exponent, min, max; };
 struct weibull_params { double shape, scale; };
 
+/// The d that normalises Eq. 1 of these a, b, c, computed at 50 digits so that
+/// both types get the same d.
+inline double normalising_d(const power_exponential_params& p) {
+    const crushprob::power_exponential_force<reference_real> unnormalised{p.a, p.b, p.c, 0};
+    return static_cast<double>(unnormalised.log_survival(reference_real(0)));
+}
+
 inline power_exponential_params draw_power_exponential(rng& g) {
     power_exponential_params p{};
     p.a = g.uniform(0, 10);
     p.b = g.uniform(0, 2000);
     p.c = g.log_uniform(0.1, 100);
-    // d normalises the pdf, computed at 50 digits so that both types get the same d.
-    const crushprob::power_exponential_force<reference_real> unnormalised{p.a, p.b, p.c, 0};
-    p.d = static_cast<double>(unnormalised.log_survival(reference_real(0)));
+    p.d = normalising_d(p);
     return p;
 }
 

@@ -81,6 +81,17 @@ void check_curve(const std::string& what, const Scene& scene, const ReferenceSce
     }
 }
 
+/// The force drawn, a closed-form power law and a span drawn after it: the curve checked.
+template <class ForceParams>
+void check_random_scene(const ForceParams& force, rng& g, tally& t) {
+    using crushprob_stress::make;
+    const auto strength = draw_closed_form_power_law(g);
+    const double lo = g.log_uniform(1e-3, 1e4), hi = lo * g.log_uniform(3, 1e3);
+    check_curve(crushprob_stress::describe(force) + " with " + crushprob_stress::describe(strength),
+                crushprob::make_scene(make<double>(force), make<double>(strength)),
+                crushprob::make_scene(make<reference_real>(force), make<reference_real>(strength)), lo, hi, t);
+}
+
 }  // namespace
 
 TEST(InterpolatedCurves, RandomScenesOverWideSpansAreHonest) {
@@ -90,24 +101,10 @@ TEST(InterpolatedCurves, RandomScenesOverWideSpansAreHonest) {
     for (int n = 0; n < scenes; ++n) {
         auto force = crushprob_stress::draw_power_exponential(g);
         force.b = std::floor(g.uniform(0, 64));
-        const crushprob::power_exponential_force<reference_real> unnormalised{force.a, force.b, force.c, 0};
-        force.d = static_cast<double>(unnormalised.log_survival(reference_real(0)));
-        const auto strength = draw_closed_form_power_law(g);
-        const double lo = g.log_uniform(1e-3, 1e4), hi = lo * g.log_uniform(3, 1e3);
-        check_curve(crushprob_stress::describe(force) + " with " + crushprob_stress::describe(strength),
-                    crushprob::make_scene(crushprob_stress::make<double>(force), crushprob_stress::make<double>(strength)),
-                    crushprob::make_scene(crushprob_stress::make<reference_real>(force), crushprob_stress::make<reference_real>(strength)),
-                    lo, hi, t);
+        force.d = crushprob_stress::normalising_d(force);
+        check_random_scene(force, g, t);
     }
-    for (int n = 0; n < scenes; ++n) {
-        const auto force = crushprob_stress::draw_exponential_tail(g);
-        const auto strength = draw_closed_form_power_law(g);
-        const double lo = g.log_uniform(1e-3, 1e4), hi = lo * g.log_uniform(3, 1e3);
-        check_curve(crushprob_stress::describe(force) + " with " + crushprob_stress::describe(strength),
-                    crushprob::make_scene(crushprob_stress::make<double>(force), crushprob_stress::make<double>(strength)),
-                    crushprob::make_scene(crushprob_stress::make<reference_real>(force), crushprob_stress::make<reference_real>(strength)),
-                    lo, hi, t);
-    }
+    for (int n = 0; n < scenes; ++n) check_random_scene(crushprob_stress::draw_exponential_tail(g), g, t);
     std::printf("[stress] interpolated curves: estimate >= true error at %zu of %zu points (%zu interpolated); worst "
                 "true/estimate %.3g at %s\n",
                 t.covered, t.points, t.interpolated_points, t.worst_ratio, t.worst.c_str());
