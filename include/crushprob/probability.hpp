@@ -1688,19 +1688,22 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             if constexpr (shares_tail_nodes<Force, Strength>) {
                 if (tolerance >= fast_path_tolerance_floor<Real>() &&
                     sc.strength.shape() <= shared_tail_shape_ceiling<Real>()) {
-                    // The orders with_kronrod_order gives the inner share for the shared
-                    // nodes; outside, 21 points where it gives 31 (the size integrand is
-                    // smooth in I: its 10-point Gauss estimate meets the tolerance on one
-                    // panel); below the break 21 points from an inner share of 1e-5 (the
-                    // 15-point panels would split there). Measured on the paper's scene.
+                    // Kronrod orders by tolerance band, each the cheapest in evaluations of
+                    // the 30 benchmark points of the paper's scene (docs/performance.md,
+                    // "Kronrod orders of Eq. 13's shared nodes"): shared nodes, below the
+                    // break, size integral (template order: below, shared, size). The
+                    // size integrand is smooth in I, so its
+                    // order is the lowest whose one panel meets the tolerance.
                     const Real inner = tolerance / 4;
                     const bool done =
-                        inner >= Real(1e-5)   ? shared_tail_probability<15, 15, 15>(sc, size, cuts, mean_force, tolerance,
-                                                                                   result, evaluations)
-                        : inner >= Real(1e-7) ? shared_tail_probability<21, 15, 15>(sc, size, cuts, mean_force, tolerance,
-                                                                                   result, evaluations)
-                                              : shared_tail_probability<31, 31, 21>(sc, size, cuts, mean_force, tolerance,
-                                                                                   result, evaluations);
+                        inner >= Real(1e-5)    ? shared_tail_probability<15, 13, 11>(sc, size, cuts, mean_force,
+                                                                                    tolerance, result, evaluations)
+                        : inner >= Real(1e-7)  ? shared_tail_probability<21, 17, 11>(sc, size, cuts, mean_force,
+                                                                                    tolerance, result, evaluations)
+                        : tolerance >= Real(1e-11) ? shared_tail_probability<31, 31, 17>(sc, size, cuts, mean_force,
+                                                                                        tolerance, result, evaluations)
+                                                   : shared_tail_probability<31, 31, 19>(sc, size, cuts, mean_force,
+                                                                                        tolerance, result, evaluations);
                     if (done) return result;
                 }
             }

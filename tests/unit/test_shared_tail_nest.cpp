@@ -292,8 +292,9 @@ TEST(SharedTailNest, FiftyDigitInstantiationRunsThePathAtDoubleTolerances) {
 
 TEST(SharedTailNest, CostsFewerEvaluationsThanTheAdaptiveNestAndAllocatesNothing) {
     const auto scene = cases().front().make<double>();
-    for (double tol : {1e-4, 1e-10}) (void)crush_probability(scene, 50.0, options(tol));  // node tables built once
     const double tolerances_here[] = {1e-4, 1e-6, 1e-10, 1e-12};
+    // The node tables of every tolerance band's orders are built once, at first use.
+    for (double tol : tolerances_here) (void)crush_probability(scene, 50.0, options(tol));
     const double forces[] = {5.0, 30.0, 80.0, 300.0};
     std::size_t evaluations[4][4] = {};
     const long before = allocations.load();

@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 namespace crushprob {
 namespace detail {
@@ -39,9 +40,17 @@ struct kronrod_rule {
     }
 
 private:
+    // Boost tabulates orders 15, 21, 31, 41, 51 and 61 correctly rounded and
+    // computes the others at first use in the type it is given, a few ulp off in
+    // double (17 ulp for a 19-point weight); those are computed in long double
+    // and rounded.
+    static constexpr bool tabulated = N == 15 || N == 21 || N == 31 || N == 41 || N == 51 || N == 61;
+    using source_real = std::conditional_t<!tabulated && (std::is_same_v<Real, double> || std::is_same_v<Real, float>),
+                                           long double, Real>;
+
     kronrod_rule() {
-        using gk = boost::math::quadrature::gauss_kronrod<Real, N>;
-        using g = boost::math::quadrature::gauss<Real, (N - 1) / 2>;
+        using gk = boost::math::quadrature::gauss_kronrod<source_real, N>;
+        using g = boost::math::quadrature::gauss<source_real, (N - 1) / 2>;
         const auto& x = gk::abscissa();
         const auto& wk = gk::weights();
         const auto& wg = g::weights();
@@ -49,15 +58,15 @@ private:
         // Gauss order is odd and the odd ones when it is even.
         const unsigned gauss_parity = ((N - 1) / 2) & 1 ? 0 : 1;
         unsigned k = 0;
-        node[k] = x[0];
-        kronrod[k] = wk[0];
-        gauss[k] = gauss_parity == 0 ? wg[0] : Real(0);
+        node[k] = Real(x[0]);
+        kronrod[k] = Real(wk[0]);
+        gauss[k] = gauss_parity == 0 ? Real(wg[0]) : Real(0);
         ++k;
         for (unsigned i = 1; i < x.size(); ++i) {
             const Real w = (i & 1) == gauss_parity ? Real(wg[i / 2]) : Real(0);
             for (int sign : {-1, 1}) {
-                node[k] = sign * x[i];
-                kronrod[k] = wk[i];
+                node[k] = Real(sign * x[i]);
+                kronrod[k] = Real(wk[i]);
                 gauss[k] = w;
                 ++k;
             }
