@@ -8,3 +8,6 @@ crushprob_program(crushprob_bench SOURCES crushprob_bench.cpp LIBRARIES benchmar
 if(CRUSHPROB_SYNTAX_ONLY_PROGRAMS)
   target_sources(crushprob_bench PRIVATE callgrind_driver.cpp)
 endif()
+# How Eq. 13's Kronrod orders were chosen (docs/performance.md): run by hand,
+# given the references file a run of crushprob_bench writes.
+crushprob_program(eq13_kronrod_orders SOURCES eq13_kronrod_orders.cpp)

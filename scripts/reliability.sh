@@ -9,7 +9,7 @@
 #  1. configure and build it: the whole tree compiles warning-free under clang;
 #  2. ctest --preset asan: the tests under the sanitizers, minus the exclusions
 #     of the asan test preset (listed, with the reason, in docs/reliability.md);
-#  3. the three fuzz targets side by side, each for FUZZ_SECONDS (default 90) of
+#  3. the four fuzz targets side by side, each for FUZZ_SECONDS (default 120) of
 #     wall time from its committed seed corpus (the corpus is only read; new
 #     inputs go to build/asan/fuzz/), with libFuzzer's -seed=FUZZ_SEED
 #     (default 1; 0 lets libFuzzer draw one): a fixed seed makes a gate of
@@ -23,7 +23,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-fuzz_seconds=${FUZZ_SECONDS:-90}
+fuzz_seconds=${FUZZ_SECONDS:-120}
 fuzz_seed=${FUZZ_SEED:-1}
 stage_start=$SECONDS
 stage_done() { echo "== reliability: $1 took $((SECONDS - stage_start)) s"; stage_start=$SECONDS; }
@@ -39,11 +39,11 @@ stage_done "asan tests"
 
 fuzz_dir=build/asan/fuzz
 mkdir -p "$fuzz_dir"
-targets="scene_file scene_probability readers"
-# The three targets run side by side, each for FUZZ_SECONDS of wall time: on the
-# two cores of the CI machine that is two thirds of a core each, so the default
-# of 90 s gives each the 60 s of CPU it had when they ran one after another, in
-# half the wall time (-timeout, wall time too, is raised from 60 to 90 s alike).
+targets="scene_file scene_probability scene_curve readers"
+# The four targets run side by side, each for FUZZ_SECONDS of wall time: on the
+# two cores of the CI machine that is half a core each, so the default of 120 s
+# gives each the 60 s of CPU it had when they ran one after another, in half the
+# wall time (-timeout, wall time too, is raised from 60 to 90 s).
 fuzz_one() {
   local target=$1 corpus dict
   case $target in

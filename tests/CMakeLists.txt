@@ -21,7 +21,8 @@ set(CRUSHPROB_TEST_OPTIMIZATION "-Og" CACHE STRING
 # precompiled header of their own, since a reused one needs the flags it was
 # built with. Under ASan at -O0 each ran 2.5 to 4.7 times longer than at -O1.
 set(CRUSHPROB_COMPUTE_HEAVY_TESTS test_fast_paths test_shared_tail_nest test_force_models test_fit_force
-    test_bounded_gauss_legendre test_eq7_closed_form test_erfcx test_eq15_closed_form test_io_streaming_memory)
+    test_bounded_gauss_legendre test_eq7_closed_form test_erfcx test_eq15_closed_form test_io_streaming_memory
+    test_narrow_strength)
 set(CRUSHPROB_HEAVY_TEST_PCH OFF)
 if(CRUSHPROB_TEST_PCH AND CRUSHPROB_COMPUTE_HEAVY_OPTIMIZATION)
   set(CRUSHPROB_HEAVY_TEST_PCH ON)

@@ -25,6 +25,7 @@
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/two_regime.hpp>
 #include <crushprob/size/uniform_radius.hpp>
+#include <crushprob/strength/callable.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>
 #include <crushprob/strength/dependence.hpp>
 #include <crushprob/core/working_precision.hpp>
@@ -446,6 +447,20 @@ template <class Strength, class Real>
 struct has_log_cdf<Strength, Real, std::void_t<decltype(std::declval<const Strength&>().log_cdf(std::declval<const Real&>()))>>
     : std::true_type {};
 
+/// Whether a strength model is a user's callable (strength/callable.hpp).
+template <class Strength>
+struct is_callable_strength : std::false_type {};
+template <class Real, class Pdf, class Cdf, class Survival>
+struct is_callable_strength<callable_strength<Real, Pdf, Cdf, Survival>> : std::true_type {};
+
+/// Whether the strength at one radius gives its quantile in closed form
+/// (`closed_form_quantile`, `quantile(p)`).
+template <class StrengthAt, class = void>
+struct has_closed_form_quantile : std::false_type {};
+template <class StrengthAt>
+struct has_closed_form_quantile<StrengthAt, std::void_t<decltype(StrengthAt::closed_form_quantile)>>
+    : std::bool_constant<StrengthAt::closed_form_quantile> {};
+
 /// The strength at one radius: support, mass and cdf, with the radius passed only
 /// to size-conditional models. Specialisations keep per-radius constants.
 template <class Strength, class Real>
@@ -475,6 +490,13 @@ struct strength_at : strength_cdf_forms<strength_at<Strength, Real>, Real> {
                       has_log_cdf<Strength, Real>::value)
             return model.log_cdf(phi);
         else return log(cdf(phi));
+    }
+    /// Φ at which H/mass = p: in closed form for the library's models; a
+    /// callable's is a root search, which may throw, and is not taken here.
+    static constexpr bool closed_form_quantile = !is_callable_strength<Strength>::value;
+    Real quantile(const Real& p) const {
+        if constexpr (Strength::dependence == strength_dependence::conditional_on_radius) return model.quantile(p, radius);
+        else return model.quantile(p);
     }
 };
 
@@ -517,6 +539,8 @@ struct strength_at<weibull_strength<Real>, Real> : strength_cdf_forms<strength_a
     Real lower() const { return Real(0); }
     Real upper() const { return std::numeric_limits<Real>::infinity(); }
     Real mass() const { return Real(1); }
+    static constexpr bool closed_form_quantile = true;
+    Real quantile(const Real& p) const { return model.quantile(p); }
     Real cdf(const Real& phi) const { return model.cdf(phi); }
     Real log_cdf(const Real& phi) const {
         return Real(weibull_log_cdf(W(model.shape()), W(model.scale()), W(phi)));
@@ -616,6 +640,8 @@ struct strength_at<weibull_characteristic_stress_strength<Real>, Real>
     Real lower() const { return Real(0); }
     Real upper() const { return std::numeric_limits<Real>::infinity(); }
     Real mass() const { return Real(1); }
+    static constexpr bool closed_form_quantile = true;
+    Real quantile(const Real& p) const { return model.quantile(p, radius); }
     Real cdf(const Real& phi) const {
         using std::pow;
         if (!(phi > 0)) return Real(0);
@@ -801,6 +827,41 @@ Real log_space_scale(const ForceAt& g, const StrengthAt& h, LogG& log_g, const R
     return best;
 }
 
+/// Where the strength's cdf H(xF̄) rises from 1e-3 to 1 − 1e-3 within less
+/// than the force's first panel from x_lo (strong forces, F̄ far above the
+/// strengths, or a narrow strength), panels graded by the force alone would
+/// step over the rise: all their nodes see H at 0 or 1, K and G agree, and the
+/// integral is wrong with a tiny estimate (found by fuzz_scene_curve: an
+/// exponential force with a lognormal strength of median 2 N at F̄ = 3297 N gave
+/// P = 1 − 1e-12 for 1 − 6.6e-4). There the quantiles at 1e-3, ½ and 1 − 1e-3,
+/// over F̄, are added to `cuts` (kept sorted) and half their spread is returned
+/// as a cap of every piece's first panel, whose ×4 grading then reaches the
+/// force's scale; elsewhere infinity. Only for a strength unbounded above whose
+/// quantile is in closed form: a bounded strength's range [x_lo, x_hi] is its
+/// own scale, and a callable's quantile is a root search (a callable strength
+/// unbounded above is not covered).
+template <class StrengthAt, class Real, class FirstWidth>
+Real strength_cuts(const StrengthAt& h, const Real& mean_force, const Real& x_lo, const Real& x_hi,
+                   FirstWidth&& force_first_width, std::array<Real, 6>& cuts, std::size_t& count) {
+    const Real inf = std::numeric_limits<Real>::infinity();
+    if constexpr (has_closed_form_quantile<StrengthAt>::value) {
+        if (x_hi < inf) return inf;
+        const Real q = Real(1e-3);
+        const Real low = h.quantile(q) / mean_force, middle = h.quantile(Real(0.5)) / mean_force,
+                   high = h.quantile(Real(1 - q)) / mean_force;
+        if (!(high > low && high < inf && low >= x_lo)) return inf;
+        const Real first_end = cuts[1] > x_lo ? cuts[1] : x_hi;
+        if (!(high - x_lo < force_first_width(x_lo, first_end))) return inf;
+        for (const Real& c : {low, middle, high})
+            if (c > x_lo && c < x_hi) cuts[count++] = c;
+        std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(count));
+        return (high - low) / 2;
+    } else {
+        (void)h, (void)mean_force, (void)x_lo, (void)x_hi, (void)force_first_width, (void)cuts, (void)count;
+        return inf;
+    }
+}
+
 /// ∫ h(Φ) S(Φ/F̄ | I) dΦ, integrated by parts into ∫ g(x | I) H(x F̄) dx over
 /// x ∈ [Φ_lo/F̄, Φ_hi/F̄] plus mass·S(Φ_hi/F̄ | I): the pdf g and the strength cdf H
 /// are cheaper than the survival and the quantile the direct form needs, and H
@@ -868,29 +929,44 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
             ++evaluations;
         }
     }
+    Real remainder_at = 0;
     auto remainder = [&](const Real& x) -> Real {
         if (!ForceAt::cheap_survival && x_hi < inf) return Real(-1);
         ++evaluations;
+        remainder_at = x;
         const Real rest = exp(g.log_survival(x) - shift) - tail;
         return rest > 0 ? rest : Real(0);
     };
     panel_set<Real, N> panels;
-    const Real cuts[3] = {x_lo, f_break, x_hi};
-    Real truncation = 0, magnitude = 0;
-    for (int k = 0; k < 2; ++k) {
+    // Where g does not decay from a (it rises to a peak further on), panels from
+    // the scale of one, not the whole span (Φ_hi/F̄ may be 1e306).
+    auto force_first_width = [&](const Real& a, const Real& b) {
+        const Real span = b - a < 1 + a ? Real(b - a) : Real(1 + a);
+        return Real(Real(N == 15 ? 4 : 8) * decay_length(log_g, a, b, span));
+    };
+    std::array<Real, 6> cuts{x_lo, f_break, x_hi};
+    std::size_t cut_count = 3;
+    const Real strength_width = strength_cuts(h, mean_force, x_lo, x_hi, force_first_width, cuts, cut_count);
+    Real truncation = 0, truncated = 0, magnitude = 0;
+    for (std::size_t k = 0; k + 1 < cut_count; ++k) {
         const Real a = cuts[k], b = cuts[k + 1];
         if (!(b > a)) continue;
-        // Where g does not decay from a (it rises to a peak further on), panels from
-        // the scale of one, not the whole span (Φ_hi/F̄ may be 1e306).
-        const Real span = b - a < 1 + a ? Real(b - a) : Real(1 + a);
-        const Real first = Real(N == 15 ? 4 : 8) * decay_length(log_g, a, b, span);
+        const Real first = std::min(force_first_width(a, b), strength_width);
         if (k == 0) {
+            const Real span = b - a < 1 + a ? Real(b - a) : Real(1 + a);
             const Real end = first < span ? Real(a + first) : Real(a + span);
             magnitude = std::max(g.log_term_magnitude(a), g.log_term_magnitude(end));
         }
         const Real bound = add_graded(panels, f, a, b, first, tail, tolerance, remainder);
         if (bound >= 0) {
-            truncation = bound;
+            // The part beyond the cut lies between H(x)·bound and the bound (H rises
+            // and is at most 1): its lower end is added and the rest is the error.
+            // Dropped whole, a part where H is already 1 made the error equal to
+            // its estimate, and any quadrature error tipped it over.
+            ++evaluations;
+            const Real rise = h.normalised_cdf_of(remainder_at, mean_force, mass);
+            truncated = rise > 0 ? Real(rise * bound) : Real(0);
+            truncation = bound - truncated;
             break;
         }
     }
@@ -900,7 +976,7 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
     // integral at 1e-12): the target is the larger of the two, and the rounding
     // is reported either way.
     const Real rounding = integrand_rounding(magnitude, shift);
-    panels.refine(f, std::max(tolerance, rounding), tail, Real(truncation + tail_error));
+    panels.refine(f, std::max(tolerance, rounding), Real(tail + truncated), Real(truncation + tail_error));
     if constexpr (has_direct_pdf<ForceAt, Real>::value) {
         // A user pdf's tail ∫_{x_hi}^∞ g is an exp–sinh quadrature, needed only to
         // tol/8 of the whole sum, not of itself (deep in the tail it is e^{−600} of
@@ -919,14 +995,14 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
             const Real share = tolerance / 8;
             const Real first_tolerance = Real(1e-3) > share ? Real(1e-3) : share;
             take_tail(first_tolerance);
-            const Real total = panels.value() + tail;
+            const Real total = panels.value() + truncated + tail;
             if (tail_error > share * total && first_tolerance > share) {
                 const Real needed = tail > 0 ? Real(share * total / tail) : share;
                 take_tail(needed < share ? share : needed < first_tolerance ? needed : share);
             }
         }
     }
-    const Real sum = panels.value() + tail;
+    const Real sum = panels.value() + truncated + tail;
     out.evaluations = evaluations;
     if constexpr (LogSpace) {
         // The sampled scale missed the peak by hundreds of e-folds: no result.
@@ -1510,7 +1586,8 @@ Real two_regime_in_real_tolerance() {
 /// integrated by the adaptive path instead, so the estimate stays that of
 /// converged integrals. Returns false, with `result` untouched and the
 /// evaluations spent added to `evaluations`, where a value leaves the range of
-/// normal numbers: the log-space nest then takes the point.
+/// normal numbers or the strength's rise is too narrow for the fixed nodes:
+/// the adaptive nest then takes the point.
 template <unsigned NBelow, unsigned N, unsigned NOuter, class Force, class Strength, class Size, class Real>
 bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_at<Size, Real>& size,
                              const index_cuts<Real>& cuts, const Real& mean_force, const Real& tolerance,
@@ -1538,6 +1615,21 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
         const Real b = sc.force.break_point(index);
         return b > 0 ? b : Real(0);
     };
+    // Where the Weibull cdf rises (from 1e-3 to 1 − 1e-3) within a quarter of the
+    // panel that would hold it, the fixed nodes can step over the rise and agree
+    // on a wrong value (found by fuzz_scene_curve: shape 1, radii to 0.4 m, at
+    // F̄ = 522 N, an error a hundred times its estimate): the adaptive nest,
+    // whose strength integrals cut at the quantiles (strength_cuts), takes the
+    // point. λ(R) and the break are monotone in I, so the ends decide.
+    {
+        using std::pow;
+        const Real low = pow(-boost::math::log1p(Real(-1e-3)), 1 / shape), high = pow(-log(Real(1e-3)), 1 / shape);
+        for (const Real& index : {Real(0), Real(1)}) {
+            const Real scale = weibull_scale_at(sc.strength, size.radius(index)) / mean_force;
+            const Real panel = std::max(tail_start(index), Real(8 / beta));
+            if (!((high - low) * scale >= panel / 4)) return false;
+        }
+    }
     for (const Real& index : {Real(0), Real(1)})
         end = std::max(end, shared_tail_end(beta, tail_start(index), cdf_at(index), shape, share,
                                             Real(700 / beta)));

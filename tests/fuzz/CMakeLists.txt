@@ -12,12 +12,12 @@ if(CRUSHPROB_FUZZ)
   add_custom_target(crushprob_fuzz)
 endif()
 
-set(CRUSHPROB_FUZZ_TARGETS scene_file scene_probability readers)
+set(CRUSHPROB_FUZZ_TARGETS scene_file scene_probability scene_curve readers)
 foreach(target IN LISTS CRUSHPROB_FUZZ_TARGETS)
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
-  # Both targets read scene files: they share the scene corpus.
-  if(target STREQUAL "scene_probability")
+  # The targets that read scene files share the scene corpus.
+  if(target STREQUAL "scene_probability" OR target STREQUAL "scene_curve")
     set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/scene_file)
   endif()
 
