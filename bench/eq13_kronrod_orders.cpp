@@ -76,10 +76,18 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "usage: %s crushprob_bench_references.txt\n", argv[0]);
         return 2;
     }
-    const auto references = read_references(argv[1]);
-    if (references.size() != 30) {
-        std::fprintf(stderr, "%s: expected 30 Eq. 13 references, found %zu\n", argv[1], references.size());
-        return 1;
+    // The single points' grid of the benchmark, 10 + 290 k/29 N; the file also
+    // holds the interpolated curve's points.
+    const auto all = read_references(argv[1]);
+    std::map<double, double> references;
+    for (int k = 0; k < 30; ++k) {
+        const double mean_force = 10 + 290.0 * k / 29;
+        const auto found = all.find(mean_force);
+        if (found == all.end()) {
+            std::fprintf(stderr, "%s: no Eq. 13 reference at F = %.17g\n", argv[1], mean_force);
+            return 1;
+        }
+        references.insert(*found);
     }
     std::printf("tolerance >= 4e-5 (inner share >= 1e-5)\n");
     for (double tol : {1e-4, 4e-5}) {
