@@ -836,30 +836,40 @@ Real log_space_scale(const ForceAt& g, const StrengthAt& h, LogG& log_g, const R
 /// P = 1 − 1e-12 for 1 − 6.6e-4). There the quantiles at 1e-3, ½ and 1 − 1e-3,
 /// over F̄, are added to `cuts` (kept sorted) and half their spread is returned
 /// as a cap of every piece's first panel, whose ×4 grading then reaches the
-/// force's scale; elsewhere infinity. Only for a strength unbounded above whose
-/// quantile is in closed form: a bounded strength's range [x_lo, x_hi] is its
-/// own scale, and a callable's quantile is a root search (a callable strength
-/// unbounded above is not covered).
+/// force's scale; elsewhere infinity. Only for a strength unbounded above: a
+/// bounded strength's range [x_lo, x_hi] is its own scale. The 1 − 1e-3
+/// quantile is found first and the others only where it lies within the first
+/// panel: a callable's quantile is a root search (about 30 calls of its cdf),
+/// and where that search fails the force's grading is kept.
 template <class StrengthAt, class Real, class FirstWidth>
 Real strength_cuts(const StrengthAt& h, const Real& mean_force, const Real& x_lo, const Real& x_hi,
                    FirstWidth&& force_first_width, std::array<Real, 6>& cuts, std::size_t& count) {
     const Real inf = std::numeric_limits<Real>::infinity();
-    if constexpr (has_closed_form_quantile<StrengthAt>::value) {
-        if (x_hi < inf) return inf;
-        const Real q = Real(1e-3);
-        const Real low = h.quantile(q) / mean_force, middle = h.quantile(Real(0.5)) / mean_force,
-                   high = h.quantile(Real(1 - q)) / mean_force;
-        if (!(high > low && high < inf && low >= x_lo)) return inf;
-        const Real first_end = cuts[1] > x_lo ? cuts[1] : x_hi;
-        if (!(high - x_lo < force_first_width(x_lo, first_end))) return inf;
-        for (const Real& c : {low, middle, high})
-            if (c > x_lo && c < x_hi) cuts[count++] = c;
-        std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(count));
-        return (high - low) / 2;
-    } else {
-        (void)h, (void)mean_force, (void)x_lo, (void)x_hi, (void)force_first_width, (void)cuts, (void)count;
-        return inf;
-    }
+    if (x_hi < inf) return inf;
+    auto quantile = [&](const Real& p) -> Real {
+        if constexpr (has_closed_form_quantile<StrengthAt>::value) {
+            return h.quantile(p);
+        } else if constexpr (is_callable_strength<std::decay_t<decltype(h.model)>>::value) {
+            try {
+                return h.model.quantile(p);
+            } catch (const computation_error&) {
+                return std::numeric_limits<Real>::quiet_NaN();
+            }
+        } else {
+            (void)p;
+            return std::numeric_limits<Real>::quiet_NaN();
+        }
+    };
+    const Real q = Real(1e-3);
+    const Real high = quantile(Real(1 - q)) / mean_force;
+    const Real first_end = cuts[1] > x_lo ? cuts[1] : x_hi;
+    if (!(high > x_lo && high < inf && high - x_lo < force_first_width(x_lo, first_end))) return inf;
+    const Real low = quantile(q) / mean_force, middle = quantile(Real(0.5)) / mean_force;
+    if (!(high > low && low >= x_lo && middle >= low && middle <= high)) return inf;
+    for (const Real& c : {low, middle, high})
+        if (c > x_lo && c < x_hi) cuts[count++] = c;
+    std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(count));
+    return (high - low) / 2;
 }
 
 /// ∫ h(Φ) S(Φ/F̄ | I) dΦ, integrated by parts into ∫ g(x | I) H(x F̄) dx over

@@ -10,7 +10,8 @@
 // force pdf e^{−f} the survival is e^{−x}, so P = E[e^{−Φ/F̄}], the strength's
 // Laplace transform at 1/F̄. A Weibull of shape 1 and scale λ gives
 // P = 1/(1 + a), a = λ/F̄; of shape 2, P = 1 − a(√π/2) erfcx(a/2)
-// (docs/theory.md, "Strengths far below the mean force"), in 50 digits.
+// (docs/theory.md § 5, "Strengths far below the mean force", Eq. 5.3), in
+// 50 digits.
 
 #include <crushprob/crushprob.hpp>
 
@@ -20,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace {
 
@@ -55,6 +57,22 @@ TEST(NarrowStrength, WeibullFarBelowTheMeanForceMatchesItsLaplaceTransform) {
                                                   << ", tol " << tolerance;
                     EXPECT_LE(r.rel_error, tolerance) << "shape " << shape << ", F " << mean_force;
                 }
+}
+
+// The same Weibull of shape 1 as a user's callables, unbounded above: its
+// quantiles are root searches of the callable cdf.
+TEST(NarrowStrength, CallableStrengthUnboundedAboveMatchesItsLaplaceTransform) {
+    const double scale = 2.0;
+    const auto strength = make_callable_strength<double>(
+        [scale](double phi) { return std::exp(-phi / scale) / scale; },
+        [scale](double phi) { return -std::expm1(-phi / scale); }, 0.0, std::numeric_limits<double>::infinity());
+    const auto scene = make_scene(exponential_force(), strength);
+    for (double mean_force : {1.0, 30.0, 3297.4, 1e4, 1e7})
+        for (double tolerance : {1e-6, 1e-9, 1e-12}) {
+            const auto r = crush_probability(scene, mean_force, options(tolerance));
+            const double error = static_cast<double>(abs(reference_real(r.log_value) - exact_log_p(1, scale, mean_force)));
+            EXPECT_LE(error, r.rel_error) << "F " << mean_force << ", tol " << tolerance;
+        }
 }
 
 // A lognormal strength: no closed form of its Laplace transform, so the double
