@@ -12,23 +12,22 @@
 ///  - no force integral: every force model provides its survival S(x) directly;
 ///  - no integral at all for an exponential tail with a power-law strength.
 
-#include <crushprob/core/error.hpp>
 #include <crushprob/core/bounded_gauss_legendre.hpp>
+#include <crushprob/core/error.hpp>
 #include <crushprob/core/gauss_kronrod.hpp>
 #include <crushprob/core/incomplete_gamma_sum.hpp>
 #include <crushprob/core/quadrature.hpp>
 #include <crushprob/core/result.hpp>
-#include <crushprob/shared_tail_nest.hpp>
 #include <crushprob/core/special_functions.hpp>
+#include <crushprob/core/working_precision.hpp>
 #include <crushprob/force/callable.hpp>
 #include <crushprob/force/exponential_tail.hpp>
 #include <crushprob/force/power_exponential.hpp>
 #include <crushprob/force/two_regime.hpp>
+#include <crushprob/shared_tail_nest.hpp>
 #include <crushprob/size/uniform_radius.hpp>
-#include <crushprob/strength/callable.hpp>
 #include <crushprob/strength/characteristic_stress.hpp>
 #include <crushprob/strength/dependence.hpp>
-#include <crushprob/core/working_precision.hpp>
 #include <crushprob/strength/power_law.hpp>
 #include <crushprob/strength/uniform.hpp>
 #include <crushprob/strength/weibull.hpp>
@@ -447,20 +446,6 @@ template <class Strength, class Real>
 struct has_log_cdf<Strength, Real, std::void_t<decltype(std::declval<const Strength&>().log_cdf(std::declval<const Real&>()))>>
     : std::true_type {};
 
-/// Whether a strength model is a user's callable (strength/callable.hpp).
-template <class Strength>
-struct is_callable_strength : std::false_type {};
-template <class Real, class Pdf, class Cdf, class Survival>
-struct is_callable_strength<callable_strength<Real, Pdf, Cdf, Survival>> : std::true_type {};
-
-/// Whether the strength at one radius gives its quantile in closed form
-/// (`closed_form_quantile`, `quantile(p)`).
-template <class StrengthAt, class = void>
-struct has_closed_form_quantile : std::false_type {};
-template <class StrengthAt>
-struct has_closed_form_quantile<StrengthAt, std::void_t<decltype(StrengthAt::closed_form_quantile)>>
-    : std::bool_constant<StrengthAt::closed_form_quantile> {};
-
 /// The strength at one radius: support, mass and cdf, with the radius passed only
 /// to size-conditional models. Specialisations keep per-radius constants.
 template <class Strength, class Real>
@@ -492,8 +477,7 @@ struct strength_at : strength_cdf_forms<strength_at<Strength, Real>, Real> {
         else return log(cdf(phi));
     }
     /// Φ at which H/mass = p: in closed form for the library's models; a
-    /// callable's is a root search, which may throw, and is not taken here.
-    static constexpr bool closed_form_quantile = !is_callable_strength<Strength>::value;
+    /// callable's is a root search, which may throw computation_error.
     Real quantile(const Real& p) const {
         if constexpr (Strength::dependence == strength_dependence::conditional_on_radius) return model.quantile(p, radius);
         else return model.quantile(p);
@@ -539,7 +523,6 @@ struct strength_at<weibull_strength<Real>, Real> : strength_cdf_forms<strength_a
     Real lower() const { return Real(0); }
     Real upper() const { return std::numeric_limits<Real>::infinity(); }
     Real mass() const { return Real(1); }
-    static constexpr bool closed_form_quantile = true;
     Real quantile(const Real& p) const { return model.quantile(p); }
     Real cdf(const Real& phi) const { return model.cdf(phi); }
     Real log_cdf(const Real& phi) const {
@@ -565,6 +548,7 @@ struct strength_at<uniform_strength<Real>, Real> : strength_cdf_forms<strength_a
     Real lower() const { return model.lower(); }
     Real upper() const { return model.upper(); }
     Real mass() const { return Real(1); }
+    Real quantile(const Real& p) const { return model.quantile(p); }
     Real cdf(const Real& phi) const { return model.cdf(phi); }
     Real log_cdf(const Real& phi) const {
         using std::log;
@@ -587,6 +571,7 @@ struct strength_at<power_law_strength<Real>, Real> : strength_cdf_forms<strength
     Real lower() const { return lo; }
     Real upper() const { return hi; }
     Real mass() const { return total; }
+    Real quantile(const Real& p) const { return model.quantile(p); }
     Real cdf(const Real& phi) const {
         using std::sqrt;
         if (!(phi > lo)) return Real(0);
@@ -640,7 +625,6 @@ struct strength_at<weibull_characteristic_stress_strength<Real>, Real>
     Real lower() const { return Real(0); }
     Real upper() const { return std::numeric_limits<Real>::infinity(); }
     Real mass() const { return Real(1); }
-    static constexpr bool closed_form_quantile = true;
     Real quantile(const Real& p) const { return model.quantile(p, radius); }
     Real cdf(const Real& phi) const {
         using std::pow;
@@ -847,16 +831,9 @@ Real strength_cuts(const StrengthAt& h, const Real& mean_force, const Real& x_lo
     const Real inf = std::numeric_limits<Real>::infinity();
     if (x_hi < inf) return inf;
     auto quantile = [&](const Real& p) -> Real {
-        if constexpr (has_closed_form_quantile<StrengthAt>::value) {
+        try {
             return h.quantile(p);
-        } else if constexpr (is_callable_strength<std::decay_t<decltype(h.model)>>::value) {
-            try {
-                return h.model.quantile(p);
-            } catch (const computation_error&) {
-                return std::numeric_limits<Real>::quiet_NaN();
-            }
-        } else {
-            (void)p;
+        } catch (const computation_error&) {
             return std::numeric_limits<Real>::quiet_NaN();
         }
     };
@@ -950,9 +927,9 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
     panel_set<Real, N> panels;
     // Where g does not decay from a (it rises to a peak further on), panels from
     // the scale of one, not the whole span (Φ_hi/F̄ may be 1e306).
+    auto first_span = [](const Real& a, const Real& b) { return b - a < 1 + a ? Real(b - a) : Real(1 + a); };
     auto force_first_width = [&](const Real& a, const Real& b) {
-        const Real span = b - a < 1 + a ? Real(b - a) : Real(1 + a);
-        return Real(Real(N == 15 ? 4 : 8) * decay_length(log_g, a, b, span));
+        return Real(Real(N == 15 ? 4 : 8) * decay_length(log_g, a, b, first_span(a, b)));
     };
     std::array<Real, 6> cuts{x_lo, f_break, x_hi};
     std::size_t cut_count = 3;
@@ -963,7 +940,7 @@ log_integral<Real> strength_integral_with(const ForceAt& g, const StrengthAt& h,
         if (!(b > a)) continue;
         const Real first = std::min(force_first_width(a, b), strength_width);
         if (k == 0) {
-            const Real span = b - a < 1 + a ? Real(b - a) : Real(1 + a);
+            const Real span = first_span(a, b);
             const Real end = first < span ? Real(a + first) : Real(a + span);
             magnitude = std::max(g.log_term_magnitude(a), g.log_term_magnitude(end));
         }
@@ -1631,21 +1608,24 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
     // F̄ = 522 N, an error a hundred times its estimate): the adaptive nest,
     // whose strength integrals cut at the quantiles (strength_cuts), takes the
     // point. λ(R) and the break are monotone in I, so the ends decide.
+    const std::array<Real, 2> ends{Real(0), Real(1)};
+    const std::array<weibull_cdf_in_force<Real>, 2> end_cdfs{cdf_at(ends[0]), cdf_at(ends[1])};
     {
         using std::pow;
         const Real low = pow(-boost::math::log1p(Real(-1e-3)), 1 / shape), high = pow(-log(Real(1e-3)), 1 / shape);
-        for (const Real& index : {Real(0), Real(1)}) {
-            const Real scale = weibull_scale_at(sc.strength, size.radius(index)) / mean_force;
-            const Real panel = std::max(tail_start(index), Real(8 / beta));
-            if (!((high - low) * scale >= panel / 4)) return false;
+        for (std::size_t e = 0; e < 2; ++e) {
+            // The rise in x is (high − low) λ/F̄, and the cdf's rate is F̄/λ.
+            const Real panel = std::max(tail_start(ends[e]), Real(8 / beta));
+            if (!(high - low >= panel / 4 * end_cdfs[e].rate)) return false;
         }
     }
-    for (const Real& index : {Real(0), Real(1)})
-        end = std::max(end, shared_tail_end(beta, tail_start(index), cdf_at(index), shape, share,
-                                            Real(700 / beta)));
+    for (std::size_t e = 0; e < 2; ++e)
+        end = std::max(end, shared_tail_end(beta, tail_start(ends[e]), end_cdfs[e], shape, share, Real(700 / beta)));
     shared_tail_nodes<Real, N> tail(beta, Real(Real(N == 15 ? 4 : 8) / beta), end);
-    for (const Real& index : {Real(0), Real(0.5), Real(1)})
-        evaluations += calibrate_shared_tail(tail, tail_start(index), cdf_at(index), Real(inner_tolerance / 8));
+    const Real calibration_tolerance = inner_tolerance / 8;
+    evaluations += calibrate_shared_tail(tail, tail_start(ends[0]), end_cdfs[0], calibration_tolerance);
+    evaluations += calibrate_shared_tail(tail, tail_start(Real(0.5)), cdf_at(Real(0.5)), calibration_tolerance);
+    evaluations += calibrate_shared_tail(tail, tail_start(ends[1]), end_cdfs[1], calibration_tolerance);
     bool within_domain = true, in_range = true;
     Real worst_inner_error = 0, worst_inner_rounding = 0;
     force_at<Force, Real> g(sc.force, Real(0));
@@ -1790,12 +1770,11 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
             if constexpr (shares_tail_nodes<Force, Strength>) {
                 if (tolerance >= fast_path_tolerance_floor<Real>() &&
                     sc.strength.shape() <= shared_tail_shape_ceiling<Real>()) {
-                    // Kronrod orders by tolerance band, each the cheapest in evaluations of
-                    // the 30 benchmark points of the paper's scene (docs/performance.md,
-                    // "Kronrod orders of Eq. 13's shared nodes"): shared nodes, below the
-                    // break, size integral (template order: below, shared, size). The
-                    // size integrand is smooth in I, so its
-                    // order is the lowest whose one panel meets the tolerance.
+                    // Kronrod orders <below the break, shared tail nodes, size integral>
+                    // by tolerance band, each the cheapest in evaluations on the 30
+                    // benchmark points of the paper's scene (docs/performance.md, "Kronrod
+                    // orders of Eq. 13's shared-node path"). The size integrand is smooth
+                    // in I, so its order is the lowest whose one panel meets the tolerance.
                     const Real inner = tolerance / 4;
                     const bool done =
                         inner >= Real(1e-5)    ? shared_tail_probability<15, 13, 11>(sc, size, cuts, mean_force,
