@@ -1622,10 +1622,28 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
     for (std::size_t e = 0; e < 2; ++e)
         end = std::max(end, shared_tail_end(beta, tail_start(ends[e]), end_cdfs[e], shape, share, Real(700 / beta)));
     shared_tail_nodes<Real, N> tail(beta, Real(Real(N == 15 ? 4 : 8) / beta), end);
-    const Real calibration_tolerance = inner_tolerance / 8;
-    evaluations += calibrate_shared_tail(tail, tail_start(ends[0]), end_cdfs[0], calibration_tolerance);
-    evaluations += calibrate_shared_tail(tail, tail_start(Real(0.5)), cdf_at(Real(0.5)), calibration_tolerance);
-    evaluations += calibrate_shared_tail(tail, tail_start(ends[1]), end_cdfs[1], calibration_tolerance);
+    // The panels are calibrated at the size integral's outermost nodes and the
+    // centre of its middle piece, where its first pass evaluates the integrand
+    // anyway: those nodes take the calibration's sums, while no later calibration
+    // has split a panel.
+    // The pieces' ends are 0, the sorted distinct cuts in (0, 1), and 1.
+    auto piece_end = [&](std::size_t k) { return k == 0 ? Real(0) : k <= cuts.count ? cuts.at[k - 1] : Real(1); };
+    const auto& outer_nodes = kronrod_rule<Real, NOuter>::get().node;  // ascending
+    const Real lowest = outer_nodes.front(), highest = outer_nodes.back();
+    const std::size_t middle = (cuts.count + 1) / 2;
+    const std::array<Real, 3> calibration_index{
+        panel_abscissa(piece_end(0), piece_end(1), lowest),
+        panel_abscissa(piece_end(middle), piece_end(middle + 1), Real(0)),
+        panel_abscissa(piece_end(cuts.count), piece_end(cuts.count + 1), highest)};
+    std::array<shared_tail_sums<Real>, 3> calibrated{};
+    for (std::size_t c = 0; c < 3; ++c)
+        evaluations += calibrate_shared_tail(tail, tail_start(calibration_index[c]), cdf_at(calibration_index[c]),
+                                             Real(inner_tolerance / 8), calibrated[c]);
+    auto calibrated_at = [&](const Real& index) -> const shared_tail_sums<Real>* {
+        for (std::size_t c = 0; c < 3; ++c)
+            if (index == calibration_index[c]) return &calibrated[c];
+        return nullptr;
+    };
     bool within_domain = true, in_range = true;
     Real worst_inner_error = 0, worst_inner_rounding = 0;
     force_at<Force, Real> g(sc.force, Real(0));
@@ -1639,7 +1657,8 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
         const Real u0 = index * terms.sin_theta;
         const Real log_norm = sc.force.is_normalised() ? terms.log_survival(u0) : Real(0);
         const weibull_cdf_in_force<Real> cdf(mean_force, weibull_scale_at(sc.strength, radius), shape);
-        const auto fast = shared_tail_strength_integral<NBelow>(terms, tail, u0, log_norm, cdf, shape, inner_tolerance);
+        const auto fast = shared_tail_strength_integral<NBelow>(terms, tail, u0, log_norm, cdf, shape, inner_tolerance,
+                                                                calibrated_at(index));
         evaluations += fast.evaluations;
         if (fast.converged) {
             worst_inner_error = std::max(worst_inner_error, Real(fast.error / fast.value));

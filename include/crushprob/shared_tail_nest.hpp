@@ -30,6 +30,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <utility>
@@ -37,14 +38,45 @@
 namespace crushprob {
 namespace detail {
 
-/// e^x for the inner loops: for double an inlined reduction x = (8k + j) ln 2/8 + r,
-/// |r| ≤ ln 2/16, e^x = 2^k 2^{j/8} e^r with e^r by its Taylor series to r^8/8!
-/// (the first omitted term under 2e-18 of it), evaluated in independent halves
-/// (the node loops are bound by the latency of such chains), inlined: 1.5× less
-/// time per Eq. 13 point than a 13-step Horner chain, which itself ran a third
-/// fewer instructions than calls of the C library's exp; under 2 ulp (checked against 50 digits in
-/// tests/unit/test_shared_tail_nest.cpp). Outside |x| ≤ 700 the C library's.
+/// e^x for the inner loops. For double, free of branches and tables, so that
+/// loops over nodes vectorise: x = n ln 2 + r with |r| ≤ ln 2/2 (ln 2 in two
+/// parts, the first exact in products with n), 2^n from its bits, and e^r − 1 by
+/// its Taylor series to r^13/13! (the first omitted term under 6e-18 of e^r) in
+/// Estrin's scheme, as the node loops are bound by the latency of a Horner
+/// chain; within 0.97ε of the exact value (checked to 2ε against 50 digits in
+/// tests/unit/test_shared_tail_nest.cpp). For |x| ≤ 708 (n + 1023 is then a
+/// normal exponent); `inner_exp` takes the C library's outside |x| ≤ 700.
 /// Other types take std::exp.
+inline void inner_exps_within_range(double* values, std::size_t count) {
+    constexpr double log2e = 1.4426950408889634, ln2_hi = 6.93147180369123816490e-01,
+                     ln2_lo = 1.90821492927058770002e-10;
+    constexpr double shifter = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
+    // The loop's body is the whole function, so that it vectorises wherever the
+    // compiler declines to inline a call.
+    for (std::size_t i = 0; i < count; ++i) {
+        const double x = values[i];
+        const double shifted = x * log2e + shifter;
+        const double n = shifted - shifter;
+        const double r = (x - n * ln2_hi) - n * ln2_lo;
+        // The low bits of `shifted` hold n in two's complement; n + 1023 in
+        // [1, 2046] shifted into the exponent field is 2^n.
+        std::int64_t n_bits;
+        std::memcpy(&n_bits, &shifted, sizeof n_bits);
+        const std::uint64_t bits = static_cast<std::uint64_t>(n_bits + 1023) << 52;
+        double scale;
+        std::memcpy(&scale, &bits, sizeof scale);
+        const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+        const double low = r + r2 * (1.0 / 2 + r * (1.0 / 6)) +
+                           r4 * ((1.0 / 24 + r * (1.0 / 120)) + r2 * (1.0 / 720 + r * (1.0 / 5040)));
+        const double high = (1.0 / 40320 + r * (1.0 / 362880)) + r2 * (1.0 / 3628800 + r * (1.0 / 39916800)) +
+                            r4 * (1.0 / 479001600 + r * (1.0 / 6227020800.0));
+        values[i] = (1 + (low + r8 * high)) * scale;
+    }
+}
+inline double inner_exp_within_range(double x) {
+    inner_exps_within_range(&x, 1);
+    return x;
+}
 template <class Real>
 Real inner_exp(const Real& x) {
     using std::exp;
@@ -52,49 +84,12 @@ Real inner_exp(const Real& x) {
 }
 inline double inner_exp(double x) {
     if (!(x >= -700 && x <= 700)) return std::exp(x);
-    constexpr double eight_log2e = 11.541560327111707, ln2_8_hi = 8.66433975461404770613e-02,
-                     ln2_8_lo = 2.38526866158823462503e-11;
-    constexpr double shifter = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
-    // 2^{j/8}, j = 0 … 7, correctly rounded.
-    constexpr double root[8] = {1.0,
-                                1.0905077326652577,
-                                1.189207115002721,
-                                1.2968395546510096,
-                                1.4142135623730951,
-                                1.5422108254079407,
-                                1.681792830507429,
-                                1.8340080864093424};
-    const double nd = (x * eight_log2e + shifter) - shifter;
-    const double r = (x - nd * ln2_8_hi) - nd * ln2_8_lo;
-    const long long n = static_cast<long long>(nd);
-    const long long k = n >> 3;  // floor(n/8): arithmetic shift
-    const int j = static_cast<int>(n & 7);
-    // e^r − 1, so that the table value is added to a small correction.
-    const double r2 = r * r, r4 = r2 * r2;
-    const double low = r + r2 * (0.5 + r * (1.0 / 6));
-    const double high = (1.0 / 24 + r * (1.0 / 120)) + r2 * (1.0 / 720 + r * (1.0 / 5040)) + r4 * (1.0 / 40320);
-    const double e_r_minus_one = low + r4 * high;
-    // 2^k by its bits: |k| ≤ 127 ·8 here, so k + 1023 is a normal exponent.
-    const unsigned long long bits = static_cast<unsigned long long>(k + 1023) << 52;
-    double scale;
-    std::memcpy(&scale, &bits, sizeof scale);
-    return (root[j] + root[j] * e_r_minus_one) * scale;
+    return inner_exp_within_range(x);
 }
 
-/// 1 − e^{−h} for h ≥ 0, the Weibull cdf of cumulative hazard h. For double,
-/// where the glibc expm1 costs about 70 instructions: above h = 1/2 as
-/// 1 − e^{−h} (e^{−h} ≤ 0.61 there, so the difference loses under one bit), 1
-/// beyond h = 40 (e^{−h} below ε/1e1), and below 1/2 by its Taylor series to
-/// h^15/15!, whose first omitted term is under 2e-18 of the sum.
-template <class Real>
-Real weibull_cdf_of_hazard(const Real& h) {
-    return -boost::math::expm1(Real(-h));
-}
-inline double weibull_cdf_of_hazard(double h) {
-    if (h > 40) return 1;
-    if (h > 0.5) return 1 - inner_exp(-h);
-    // Σ_{n=1}^{15} (−1)^{n+1} hⁿ/n! = h q(h), q by Estrin's scheme (the node loops
-    // are bound by the latency of a 15-step Horner chain).
+/// 1 − e^{−h} for 0 ≤ h ≤ 1/2 in double by its Taylor series to h^15/15!, whose
+/// first omitted term is under 2e-18 of the sum: h q(h), q by Estrin's scheme.
+inline double weibull_cdf_series(double h) {
     constexpr double a[15] = {1.0,
                               -1.0 / 2,
                               1.0 / 6,
@@ -118,6 +113,56 @@ inline double weibull_cdf_of_hazard(double h) {
     return h * (q0 + q1 * h8);
 }
 
+/// 1 − e^{−h} for h ≥ 0, the Weibull cdf of cumulative hazard h. For double,
+/// where the glibc expm1 costs about 70 instructions: above h = 1/2 as
+/// 1 − e^{−h} (e^{−h} ≤ 0.61 there, so the difference loses under one bit), 1
+/// beyond h = 40 (e^{−h} below ε/1e1), and below 1/2 by its series.
+template <class Real>
+Real weibull_cdf_of_hazard(const Real& h) {
+    return -boost::math::expm1(Real(-h));
+}
+inline double weibull_cdf_of_hazard(double h) {
+    if (h > 40) return 1;
+    if (h > 0.5) return 1 - inner_exp(-h);
+    return weibull_cdf_series(h);
+}
+
+/// The cdfs, in place, of hazards that do not decrease (a panel's nodes in
+/// ascending order) and are at most 700 (1 − e^{−h} rounds to 1 from h = 38 on,
+/// so a cap there changes no value): for double the same two forms as
+/// weibull_cdf_of_hazard, each in a loop of its own without branches, which
+/// vectorises (the hazards cross h = 1/2 once).
+template <class Real, std::size_t N>
+void weibull_cdfs_of_rising_hazards(std::array<Real, N>& values) {
+    for (auto& v : values) v = weibull_cdf_of_hazard(v);
+}
+template <std::size_t N>
+void weibull_cdfs_of_rising_hazards(std::array<double, N>& values) {
+    std::size_t series_end = 0;
+    while (series_end < N && values[series_end] <= 0.5) ++series_end;
+    for (std::size_t j = 0; j < series_end; ++j) values[j] = weibull_cdf_series(values[j]);
+    for (std::size_t j = series_end; j < N; ++j) values[j] = -values[j];
+    inner_exps_within_range(values.data() + series_end, N - series_end);
+    for (std::size_t j = series_end; j < N; ++j) values[j] = 1 - values[j];
+}
+
+/// e^v, in place, at the N values: for double, where all lie within ±700, in
+/// one loop without branches, which vectorises.
+template <class Real, std::size_t N>
+void inner_exps(std::array<Real, N>& values) {
+    for (auto& v : values) v = inner_exp(v);
+}
+template <std::size_t N>
+void inner_exps(std::array<double, N>& values) {
+    bool within = true;
+    for (const double v : values) within &= (v >= -700) & (v <= 700);
+    if (!within) {
+        for (auto& v : values) v = inner_exp(v);
+        return;
+    }
+    inner_exps_within_range(values.data(), N);
+}
+
 /// The Weibull cdf of Φ = x F̄ at one radius as a function of the normalised
 /// force x: 1 − e^{−(x r)^m} with r = F̄/λ formed once per radius (the models
 /// divide by λ, and form it with a power, at every call).
@@ -128,6 +173,21 @@ struct weibull_cdf_in_force {
 
     weibull_cdf_in_force(const Real& mean_force, const Real& scale, const Real& m)
         : rate(mean_force / scale), shape(m), integer_shape(small_integer(m)) {}
+
+    /// min((r(x_0 + t_i))^m, 700) at the N points t, the shape's dispatch
+    /// outside the loops so that they vectorise (weibull_cdfs_of_rising_hazards).
+    template <std::size_t N>
+    void capped_hazards(const Real& x0, const Real* t, std::array<Real, N>& out) const {
+        auto cap = [](const Real& h) { return h < Real(700) ? h : Real(700); };
+        if (integer_shape == 3) {
+            for (std::size_t i = 0; i < N; ++i) {
+                const Real z = (x0 + t[i]) * rate;
+                out[i] = cap(z * z * z);
+            }
+        } else {
+            for (std::size_t i = 0; i < N; ++i) out[i] = cap(hazard(Real(x0 + t[i])));
+        }
+    }
 
     /// (x r)^m, the cumulative hazard; an upper bound of the cdf too.
     Real hazard(const Real& x) const {
@@ -184,6 +244,8 @@ struct shared_tail_nodes {
     }
 
 private:
+    // Each panel's nodes in the rule's ascending order, so that the hazards at
+    // them rise (weibull_cdfs_of_rising_hazards).
     void form(std::size_t p, const Real& a, const Real& b) {
         using std::exp;
         const auto& rule = kronrod_rule<Real, N>::get();
@@ -206,37 +268,49 @@ template <class Real, unsigned N, std::size_t Capacity, class Cdf>
 std::pair<Real, Real> shared_tail_panel(const shared_tail_nodes<Real, N, Capacity>& tail, std::size_t p,
                                         const Real& x_tail, const Cdf& cdf) {
     using std::abs;
+    std::array<Real, N> values;
+    cdf.capped_hazards(x_tail, &tail.t[p * N], values);
+    weibull_cdfs_of_rising_hazards(values);
     Real k_sum = 0, g_sum = 0;
     for (unsigned i = 0; i < N; ++i) {
-        const std::size_t j = p * N + i;
-        const Real h = cdf(Real(x_tail + tail.t[j]));
-        k_sum += tail.kronrod[j] * h;
-        g_sum += tail.gauss[j] * h;
+        k_sum += tail.kronrod[p * N + i] * values[i];
+        g_sum += tail.gauss[p * N + i] * values[i];
     }
     return {k_sum, Real(abs(k_sum - g_sum))};
 }
 
+/// The Kronrod sums and |K − G| of every shared panel for the cdf at one radius,
+/// as a calibration leaves them: the size integral's node at that radius takes
+/// them instead of evaluating the panels again, while no later calibration has
+/// split a panel (`panels` still the tail's count).
+template <class Real, std::size_t Capacity = 12>
+struct shared_tail_sums {
+    std::array<Real, Capacity> value{}, error{};
+    std::size_t panels = 0;
+};
+
 /// Bisects the shared panels of largest |K − G| until their sum is within
-/// `tolerance` of their value for the cdf at one radius (or the set is full).
-/// Returns the evaluations spent.
+/// `tolerance` of their value for the cdf at one radius (or the set is full),
+/// leaving the panels' sums at that radius in `sums`. Returns the evaluations
+/// spent.
 template <class Real, unsigned N, std::size_t Capacity, class Cdf>
 std::size_t calibrate_shared_tail(shared_tail_nodes<Real, N, Capacity>& tail, const Real& x_tail, const Cdf& cdf,
-                      const Real& tolerance) {
-    std::array<Real, Capacity> value{}, error{};
+                                  const Real& tolerance, shared_tail_sums<Real, Capacity>& sums) {
     auto evaluate = [&](std::size_t p) {
         const auto r = shared_tail_panel(tail, p, x_tail, cdf);
-        value[p] = r.first;
-        error[p] = r.second;
+        sums.value[p] = r.first;
+        sums.error[p] = r.second;
     };
     for (std::size_t p = 0; p < tail.panels; ++p) evaluate(p);
     std::size_t evaluations = tail.panels * N;
     for (;;) {
+        sums.panels = tail.panels;
         Real sum = 0, total = 0;
         std::size_t worst = 0;
         for (std::size_t p = 0; p < tail.panels; ++p) {
-            sum += value[p];
-            total += error[p];
-            if (error[p] > error[worst]) worst = p;
+            sum += sums.value[p];
+            total += sums.error[p];
+            if (sums.error[p] > sums.error[worst]) worst = p;
         }
         if (!(total > tolerance * sum) || !tail.split(worst)) return evaluations;
         evaluate(worst);
@@ -292,6 +366,32 @@ Real shared_tail_end(const Real& beta, const Real& x_tail, const Cdf& cdf, const
     return end < longest ? end : longest;
 }
 
+/// g(x | I) H(x) below the break, the Gaussian regime e^{ln(A1/σ√2π) − z²/2}
+/// with z = (x cos θ + u0 − μ)/σ, at one point or at a panel's nodes
+/// (panel_set takes `values_at`), where the exponentials and the cdf run in
+/// loops of their own that vectorise.
+template <class Real, class Cdf>
+struct gaussian_regime_integrand {
+    Real cos_theta, u0, mu, inverse_sigma, log_gauss;
+    const Cdf& cdf;
+
+    Real exponent(const Real& x) const {
+        const Real z = (x * cos_theta + u0 - mu) * inverse_sigma;
+        return Real(log_gauss - z * z / 2);
+    }
+    Real operator()(const Real& x) const { return inner_exp(exponent(x)) * cdf(x); }
+    /// At nodes in ascending order.
+    template <std::size_t N>
+    void values_at(const std::array<Real, N>& x, std::array<Real, N>& values) const {
+        std::array<Real, N> gauss;
+        for (std::size_t i = 0; i < N; ++i) gauss[i] = exponent(x[i]);
+        inner_exps(gauss);
+        cdf.capped_hazards(Real(0), x.data(), values);
+        weibull_cdfs_of_rising_hazards(values);
+        for (std::size_t i = 0; i < N; ++i) values[i] *= gauss[i];
+    }
+};
+
 /// The strength integral at one radius index, its estimated absolute error and
 /// cost; `converged` is false where the estimate misses the tolerance or the
 /// value is not a normal number well above underflow (the caller then
@@ -305,12 +405,15 @@ struct shared_tail_integral {
 
 /// ∫_0^∞ g(x | I) H(x) dx for Eq. 11's g at the radius index whose offset of u
 /// is u0 = I sin θ, divided by the conditional mass e^{log_norm} (log_norm = 0
-/// for the model as printed), with the shared nodes above the break.
+/// for the model as printed), with the shared nodes above the break; their sums
+/// at this radius are taken from `calibrated` where a calibration left them
+/// (their evaluations counted there).
 template <unsigned NBelow, class Real, unsigned N, std::size_t Capacity, class Cdf>
 shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<Real>& terms,
                                                          const shared_tail_nodes<Real, N, Capacity>& tail,
                                                          const Real& u0, const Real& log_norm, const Cdf& cdf,
-                                                         const Real& shape, const Real& tolerance) {
+                                                         const Real& shape, const Real& tolerance,
+                                                         const shared_tail_sums<Real, Capacity>* calibrated = nullptr) {
     shared_tail_integral<Real> out;
     const Real x_break = (terms.u_break - u0) / terms.cos_theta;
     const Real x_tail = x_break > 0 ? x_break : Real(0);
@@ -322,12 +425,19 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
     // cost 7 % more instructions per Eq. 13 point.
     compensated_sum<Real> tail_sum;
     Real tail_error = 0;
-    for (std::size_t p = 0; p < tail.panels; ++p) {
-        const auto r = shared_tail_panel(tail, p, x_tail, cdf);
-        tail_sum.add(r.first);
-        tail_error += r.second;
+    if (calibrated && calibrated->panels == tail.panels) {
+        for (std::size_t p = 0; p < tail.panels; ++p) {
+            tail_sum.add(calibrated->value[p]);
+            tail_error += calibrated->error[p];
+        }
+    } else {
+        for (std::size_t p = 0; p < tail.panels; ++p) {
+            const auto r = shared_tail_panel(tail, p, x_tail, cdf);
+            tail_sum.add(r.first);
+            tail_error += r.second;
+        }
+        out.evaluations = tail.panels * N;
     }
-    out.evaluations = tail.panels * N;
     const auto remainder = shared_tail_remainder(tail.beta, tail.end, x_tail, cdf, shape);
     tail_sum.add(remainder.value);
     const Real tail_value = factor * tail_sum.value();
@@ -336,12 +446,8 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
     Real sum = tail_value;
     Real error = tail_error + factor * remainder.error;
     if (x_break > 0 && terms.log_gauss > -std::numeric_limits<Real>::infinity()) {
-        const Real inverse_sigma = 1 / terms.sigma;
-        const Real log_gauss = terms.log_gauss - log_norm;
-        auto f = [&](const Real& x) {
-            const Real z = (x * terms.cos_theta + u0 - terms.mu) * inverse_sigma;
-            return inner_exp(Real(log_gauss - z * z / 2)) * cdf(x);
-        };
+        const gaussian_regime_integrand<Real, Cdf> f{terms.cos_theta, u0, terms.mu, Real(1 / terms.sigma),
+                                                     Real(terms.log_gauss - log_norm), cdf};
         panel_set<Real, NBelow, 16> below;
         below.add(f, Real(0), x_break);
         // Refining below the break cannot help where the part above misses already.

@@ -131,6 +131,36 @@ TEST(SharedTailNest, WeibullCdfOfTheHazardIsWithinTwoUlpsOfFiftyDigits) {
     EXPECT_EQ(crushprob::detail::weibull_cdf_of_hazard(100.0), 1.0);
 }
 
+// The node loops' forms, which vectorise, give the scalar forms' values
+// exactly: across the series' cut at h = 1/2, where 1 − e^{−h} rounds to 1, at
+// the cap of 700, and where an exponent leaves ±700 (the C library's exp).
+TEST(SharedTailNest, NodeLoopsGiveTheScalarFormsExactly) {
+    using namespace crushprob::detail;
+    std::array<double, 31> hazards{};
+    for (std::size_t i = 0; i < hazards.size(); ++i) hazards[i] = std::exp(-30.0 + 37.0 * double(i) / 30);  // 9e-14 … 1100
+    auto capped = hazards;
+    for (auto& h : capped) h = std::min(h, 700.0);
+    auto cdfs = capped;
+    weibull_cdfs_of_rising_hazards(cdfs);
+    for (std::size_t i = 0; i < hazards.size(); ++i)
+        EXPECT_EQ(cdfs[i], weibull_cdf_of_hazard(hazards[i])) << "h = " << hazards[i];
+
+    const weibull_cdf_in_force<double> cdf(250.0, 40.0, 3.0);
+    std::array<double, 31> t{}, from_nodes{};
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.05 * double(i);
+    cdf.capped_hazards(0.3, t.data(), from_nodes);
+    for (std::size_t i = 0; i < t.size(); ++i) EXPECT_EQ(from_nodes[i], std::min(cdf.hazard(0.3 + t[i]), 700.0));
+
+    for (double shift : {0.0, -650.0, 650.0}) {
+        std::array<double, 15> exponents{};
+        for (std::size_t i = 0; i < exponents.size(); ++i) exponents[i] = shift - 70 + 10.0 * double(i);
+        auto exps = exponents;
+        inner_exps(exps);
+        for (std::size_t i = 0; i < exponents.size(); ++i)
+            EXPECT_EQ(exps[i], inner_exp(exponents[i])) << "x = " << exponents[i];
+    }
+}
+
 // The shared-tail path multiplies the whole exponential regime of a radius index
 // by this one factor, so its rounding is a bias of every Eq. 13 point; formed as
 // e^{ln A2 + B2 u − s} in double it was 1.3 ulp low at the paper's break and off
@@ -176,9 +206,24 @@ TEST(SharedTailNest, StrengthIntegralAtOneRadiusMatchesTheAdaptivePathInFiftyDig
             const double x_tail = force.break_point(index);
             const double end = shared_tail_end(beta, x_tail, cdf, 3.0, tolerance / 256, 700 / beta);
             shared_tail_nodes<double, 31> tail(beta, 8 / beta, end);
-            (void)calibrate_shared_tail(tail, x_tail, cdf, tolerance / 8);
+            shared_tail_sums<double> sums;
+            (void)calibrate_shared_tail(tail, x_tail, cdf, tolerance / 8, sums);
             const auto fast = shared_tail_strength_integral<31>(terms, tail, index * terms.sin_theta, 0.0, cdf, 3.0, tolerance);
             ASSERT_TRUE(fast.converged) << "F = " << f << ", I = " << index;
+            // The calibration's sums stand in for the panels exactly, and are
+            // ignored once a panel has been split after them.
+            const auto reused =
+                shared_tail_strength_integral<31>(terms, tail, index * terms.sin_theta, 0.0, cdf, 3.0, tolerance, &sums);
+            EXPECT_EQ(reused.value, fast.value);
+            EXPECT_EQ(reused.error, fast.error);
+            EXPECT_EQ(reused.evaluations + tail.panels * 31, fast.evaluations);
+            auto split = tail;
+            ASSERT_TRUE(split.split(0));
+            const auto after_split =
+                shared_tail_strength_integral<31>(terms, split, index * terms.sin_theta, 0.0, cdf, 3.0, tolerance, &sums);
+            const auto fresh = shared_tail_strength_integral<31>(terms, split, index * terms.sin_theta, 0.0, cdf, 3.0, tolerance);
+            EXPECT_EQ(after_split.value, fresh.value);
+            EXPECT_EQ(after_split.evaluations, fresh.evaluations);
 
             const reference_real index50(index);
             const force_at<crushprob::two_regime_force<reference_real>, reference_real> g(force50, index50);
@@ -186,7 +231,10 @@ TEST(SharedTailNest, StrengthIntegralAtOneRadiusMatchesTheAdaptivePathInFiftyDig
                 strength50, reference_real(reference_real("1e-3") + index50 * reference_real("1e-3")));
             const auto exact = strength_integral(g, h, reference_real(f), reference_real("1e-30"));
             const double truth = static_cast<double>(abs(reference_real(fast.value) / exp(exact.log_value) - 1));
-            EXPECT_LE(truth, fast.error / fast.value) << "F = " << f << ", I = " << index;
+            // The estimate at one radius leaves out the value's own rounding, which
+            // the caller adds (integrand_rounding): a few ulp of the sums and
+            // exponentials (2.1e-16 against an estimate of 1.3e-16 at F = 300, I = 0).
+            EXPECT_LE(truth, fast.error / fast.value + 4 * epsilon) << "F = " << f << ", I = " << index;
             EXPECT_LE(fast.error / fast.value, tolerance) << "F = " << f << ", I = " << index;
             EXPECT_LT(truth, 1e-13) << "F = " << f << ", I = " << index;
         }

@@ -23,13 +23,16 @@
 #include <cmath>
 #include <cstddef>
 #include <type_traits>
+#include <utility>
 
 namespace crushprob {
 namespace detail {
 
 /// The N-point Kronrod rule on [−1, 1] with the weights of its embedded
 /// (N−1)/2-point Gauss rule (zero at the Kronrod-only nodes), unfolded from
-/// Boost.Math's half tables once per real type.
+/// Boost.Math's half tables once per real type, its nodes in ascending order:
+/// a function that rises across a panel rises along them (the Eq. 13 node
+/// loops split there between two forms of the Weibull cdf).
 template <class Real, unsigned N>
 struct kronrod_rule {
     std::array<Real, N> node{}, kronrod{}, gauss{};
@@ -56,23 +59,37 @@ private:
         const auto& wg = g::weights();
         // Boost's layout: x[0] = 0; the Gauss nodes are the even indices when the
         // Gauss order is odd and the odd ones when it is even.
+        // Boost's half tables run from x[0] = 0 outwards, so node k of the
+        // ascending rule is −x[h − k] left of the centre h and x[k − h] right of it.
         const unsigned gauss_parity = ((N - 1) / 2) & 1 ? 0 : 1;
-        unsigned k = 0;
-        node[k] = Real(x[0]);
-        kronrod[k] = Real(wk[0]);
-        gauss[k] = gauss_parity == 0 ? Real(wg[0]) : Real(0);
-        ++k;
-        for (unsigned i = 1; i < x.size(); ++i) {
-            const Real w = (i & 1) == gauss_parity ? Real(wg[i / 2]) : Real(0);
-            for (int sign : {-1, 1}) {
-                node[k] = Real(sign * x[i]);
-                kronrod[k] = Real(wk[i]);
-                gauss[k] = w;
-                ++k;
-            }
+        const unsigned centre = N / 2;
+        for (unsigned k = 0; k < N; ++k) {
+            const unsigned i = k < centre ? centre - k : k - centre;
+            const Real sign = k < centre ? Real(-1) : Real(1);
+            node[k] = i == 0 ? Real(x[0]) : Real(sign * Real(x[i]));
+            kronrod[k] = Real(wk[i]);
+            gauss[k] = (i & 1) == gauss_parity ? Real(wg[i / 2]) : Real(0);
         }
     }
 };
+
+/// The abscissa on [a, b] of a rule's node on [−1, 1], as panel_set evaluates
+/// it: a caller that evaluates the integrand there beforehand meets it exactly.
+template <class Real>
+Real panel_abscissa(const Real& a, const Real& b, const Real& node) {
+    return Real((a + b) / 2 + (b - a) / 2 * node);
+}
+
+/// Whether an integrand evaluates a panel's nodes at once
+/// (`f.values_at(abscissae, values)`, the abscissae ascending), as loops that
+/// vectorise, instead of one call per node.
+template <class F, class Real, std::size_t N, class = void>
+struct evaluates_at_nodes : std::false_type {};
+template <class F, class Real, std::size_t N>
+struct evaluates_at_nodes<F, Real, N,
+                          std::void_t<decltype(std::declval<const F&>().values_at(
+                              std::declval<const std::array<Real, N>&>(), std::declval<std::array<Real, N>&>()))>>
+    : std::true_type {};
 
 /// One panel's range, Kronrod value and |K − G|. No default member values: a
 /// panel set's storage (64 of them) is written before it is read, and zeroing
@@ -142,21 +159,31 @@ private:
     panel<Real> integrate(F& f, const Real& a, const Real& b) {
         using std::abs;
         const auto& rule = kronrod_rule<Real, N>::get();
-        const Real centre = (a + b) / 2;
-        const Real half = (b - a) / 2;
+        // Copies, which f cannot reach, so that the abscissae's centre and half
+        // width are formed once.
+        const Real lo = a, hi = b;
+        const Real half = (hi - lo) / 2;
         // The Gauss sum only gauges the error: a plain sum serves it.
         compensated_sum<Real> kronrod_sum;
         Real g_sum = 0;
-        for (unsigned i = 0; i < N; ++i) {
-            const Real value = f(Real(centre + half * rule.node[i]));
+        auto accumulate = [&](unsigned i, const Real& value) {
             kronrod_sum.add(rule.kronrod[i] * value);
             g_sum += rule.gauss[i] * value;
+        };
+        if constexpr (evaluates_at_nodes<F, Real, N>::value) {
+            std::array<Real, N> abscissae, values;
+            for (unsigned i = 0; i < N; ++i) abscissae[i] = panel_abscissa(lo, hi, rule.node[i]);
+            f.values_at(abscissae, values);
+            for (unsigned i = 0; i < N; ++i) accumulate(i, values[i]);
+        } else {
+            // One pass: storing the values first cost Eq. 7 2 % more instructions.
+            for (unsigned i = 0; i < N; ++i) accumulate(i, f(panel_abscissa(lo, hi, rule.node[i])));
         }
         const Real k_sum = kronrod_sum.value();
         evaluations_ += N;
         panel<Real> p;
-        p.a = a;
-        p.b = b;
+        p.a = lo;
+        p.b = hi;
         p.value = half * k_sum;
         p.error = half * abs(k_sum - g_sum);
         return p;
