@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 namespace crushprob {
@@ -174,11 +175,15 @@ struct weibull_cdf_in_force {
     weibull_cdf_in_force(const Real& mean_force, const Real& scale, const Real& m)
         : rate(mean_force / scale), shape(m), integer_shape(small_integer(m)) {}
 
-    /// min((r(x_0 + t_i))^m, 700) at the N points t, the shape's dispatch
-    /// outside the loops so that they vectorise (weibull_cdfs_of_rising_hazards).
+    /// (r(x_0 + t_i))^m at the N points t, for double at most 700 (as
+    /// weibull_cdfs_of_rising_hazards wants), the shape's dispatch outside the
+    /// loops so that they vectorise.
     template <std::size_t N>
-    void capped_hazards(const Real& x0, const Real* t, std::array<Real, N>& out) const {
-        auto cap = [](const Real& h) { return h < Real(700) ? h : Real(700); };
+    void hazards_at(const Real& x0, const Real* t, std::array<Real, N>& out) const {
+        auto cap = [](const Real& h) {
+            if constexpr (std::is_same_v<Real, double>) return h < 700 ? h : 700.0;
+            else return h;
+        };
         if (integer_shape == 3) {
             for (std::size_t i = 0; i < N; ++i) {
                 const Real z = (x0 + t[i]) * rate;
@@ -269,7 +274,7 @@ std::pair<Real, Real> shared_tail_panel(const shared_tail_nodes<Real, N, Capacit
                                         const Real& x_tail, const Cdf& cdf) {
     using std::abs;
     std::array<Real, N> values;
-    cdf.capped_hazards(x_tail, &tail.t[p * N], values);
+    cdf.hazards_at(x_tail, &tail.t[p * N], values);
     weibull_cdfs_of_rising_hazards(values);
     Real k_sum = 0, g_sum = 0;
     for (unsigned i = 0; i < N; ++i) {
@@ -367,9 +372,9 @@ Real shared_tail_end(const Real& beta, const Real& x_tail, const Cdf& cdf, const
 }
 
 /// g(x | I) H(x) below the break, the Gaussian regime e^{ln(A1/σ√2π) − z²/2}
-/// with z = (x cos θ + u0 − μ)/σ, at one point or at a panel's nodes
-/// (panel_set takes `values_at`), where the exponentials and the cdf run in
-/// loops of their own that vectorise.
+/// with z = (x cos θ + u0 − μ)/σ, at a panel's nodes (panel_set takes
+/// `values_at`), where the exponentials and the cdf run in loops of their own
+/// that vectorise.
 template <class Real, class Cdf>
 struct gaussian_regime_integrand {
     Real cos_theta, u0, mu, inverse_sigma, log_gauss;
@@ -379,14 +384,13 @@ struct gaussian_regime_integrand {
         const Real z = (x * cos_theta + u0 - mu) * inverse_sigma;
         return Real(log_gauss - z * z / 2);
     }
-    Real operator()(const Real& x) const { return inner_exp(exponent(x)) * cdf(x); }
     /// At nodes in ascending order.
     template <std::size_t N>
     void values_at(const std::array<Real, N>& x, std::array<Real, N>& values) const {
         std::array<Real, N> gauss;
         for (std::size_t i = 0; i < N; ++i) gauss[i] = exponent(x[i]);
         inner_exps(gauss);
-        cdf.capped_hazards(Real(0), x.data(), values);
+        cdf.hazards_at(Real(0), x.data(), values);
         weibull_cdfs_of_rising_hazards(values);
         for (std::size_t i = 0; i < N; ++i) values[i] *= gauss[i];
     }

@@ -148,7 +148,7 @@ TEST(SharedTailNest, NodeLoopsGiveTheScalarFormsExactly) {
     const weibull_cdf_in_force<double> cdf(250.0, 40.0, 3.0);
     std::array<double, 31> t{}, from_nodes{};
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.05 * double(i);
-    cdf.capped_hazards(0.3, t.data(), from_nodes);
+    cdf.hazards_at(0.3, t.data(), from_nodes);
     for (std::size_t i = 0; i < t.size(); ++i) EXPECT_EQ(from_nodes[i], std::min(cdf.hazard(0.3 + t[i]), 700.0));
 
     for (double shift : {0.0, -650.0, 650.0}) {
