@@ -1591,7 +1591,8 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
     // every index): extending them costs a wider last panel, rarely more nodes,
     // and the truncation would otherwise be most of the true error (measured on
     // the paper's scene: 1.7e-13 at 1e-9 with 1/256 of it, 4.5e-16 now). They are
-    // bisected until their estimate is an eighth of the tolerance at I = 0, 1/2, 1.
+    // bisected until their estimate is an eighth of the tolerance at three radius
+    // indices (below).
     const Real share = std::max(Real(inner_tolerance / (inner_tolerance >= Real(1e-5) ? 10000 : 1000000)),
                                 Real(8 * boost::math::tools::epsilon<Real>()));
     Real end = 0;
@@ -1625,8 +1626,8 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
     // The panels are calibrated at the size integral's outermost nodes and the
     // centre of its middle piece, where its first pass evaluates the integrand
     // anyway: those nodes take the calibration's sums, while no later calibration
-    // has split a panel.
-    // The pieces' ends are 0, the sorted distinct cuts in (0, 1), and 1.
+    // has split a panel. The pieces' ends are 0, the sorted distinct cuts in
+    // (0, 1), and 1.
     auto piece_end = [&](std::size_t k) { return k == 0 ? Real(0) : k <= cuts.count ? cuts.at[k - 1] : Real(1); };
     const auto& outer_nodes = kronrod_rule<Real, NOuter>::get().node;  // ascending
     const Real lowest = outer_nodes.front(), highest = outer_nodes.back();

@@ -57,10 +57,10 @@ private:
         const auto& x = gk::abscissa();
         const auto& wk = gk::weights();
         const auto& wg = g::weights();
-        // Boost's layout: x[0] = 0; the Gauss nodes are the even indices when the
-        // Gauss order is odd and the odd ones when it is even.
         // Boost's half tables run from x[0] = 0 outwards, so node k of the
-        // ascending rule is −x[h − k] left of the centre h and x[k − h] right of it.
+        // ascending rule is −x[h − k] left of the centre h and x[k − h] right of
+        // it; the Gauss nodes are the even i when the Gauss order is odd and the
+        // odd i when it is even.
         const unsigned gauss_parity = ((N - 1) / 2) & 1 ? 0 : 1;
         const unsigned centre = N / 2;
         for (unsigned k = 0; k < N; ++k) {
