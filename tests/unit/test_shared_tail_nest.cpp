@@ -350,6 +350,8 @@ TEST(SharedTailNest, CostsFewerEvaluationsThanTheAdaptiveNestAndAllocatesNothing
         for (int k = 0; k < 4; ++k)
             evaluations[t][k] = crush_probability(scene, forces[k], options(tolerances_here[t])).evaluations;
     EXPECT_EQ(allocations.load() - before, 0);
-    // The adaptive nest spent 3300 evaluations per point at 1e-10.
-    for (int k = 0; k < 4; ++k) EXPECT_LT(evaluations[2][k], 3000u) << forces[k];
+    // The adaptive nest spent 3300 evaluations per point at 1e-10. The shared
+    // nodes take 1581 at 5, 30 and 80 N and 2139 at 300 N, where three size nodes
+    // take the calibration's sums; evaluating those nodes again costs 1767 and 2418.
+    for (int k = 0; k < 4; ++k) EXPECT_LT(evaluations[2][k], k < 3 ? 1700u : 2300u) << forces[k];
 }
