@@ -446,6 +446,18 @@ template <class Strength, class Real>
 struct has_log_cdf<Strength, Real, std::void_t<decltype(std::declval<const Strength&>().log_cdf(std::declval<const Real&>()))>>
     : std::true_type {};
 
+/// Whether a strength model's range is finite above by its construction (the
+/// uniform and the power law require a finite max): strength_cuts then has
+/// nothing to cut, and its quantile is not instantiated (doing so for the power
+/// law changed g++'s inlining of a unit holding every scene: +62 instructions
+/// per Eq. 15 point in bench/callgrind_driver.cpp).
+template <class Strength>
+struct bounded_above_by_construction : std::false_type {};
+template <class Real>
+struct bounded_above_by_construction<uniform_strength<Real>> : std::true_type {};
+template <class Real>
+struct bounded_above_by_construction<power_law_strength<Real>> : std::true_type {};
+
 /// The strength at one radius: support, mass and cdf, with the radius passed only
 /// to size-conditional models. Specialisations keep per-radius constants.
 template <class Strength, class Real>
@@ -548,7 +560,6 @@ struct strength_at<uniform_strength<Real>, Real> : strength_cdf_forms<strength_a
     Real lower() const { return model.lower(); }
     Real upper() const { return model.upper(); }
     Real mass() const { return Real(1); }
-    Real quantile(const Real& p) const { return model.quantile(p); }
     Real cdf(const Real& phi) const { return model.cdf(phi); }
     Real log_cdf(const Real& phi) const {
         using std::log;
@@ -571,7 +582,6 @@ struct strength_at<power_law_strength<Real>, Real> : strength_cdf_forms<strength
     Real lower() const { return lo; }
     Real upper() const { return hi; }
     Real mass() const { return total; }
-    Real quantile(const Real& p) const { return model.quantile(p); }
     Real cdf(const Real& phi) const {
         using std::sqrt;
         if (!(phi > lo)) return Real(0);
@@ -821,7 +831,8 @@ Real log_space_scale(const ForceAt& g, const StrengthAt& h, LogG& log_g, const R
 /// over F̄, are added to `cuts` (kept sorted) and half their spread is returned
 /// as a cap of every piece's first panel, whose ×4 grading then reaches the
 /// force's scale; elsewhere infinity. Only for a strength unbounded above: a
-/// bounded strength's range [x_lo, x_hi] is its own scale. The 1 − 1e-3
+/// bounded strength's range [x_lo, x_hi] is its own scale (and a model bounded
+/// by its construction is not asked at all). The 1 − 1e-3
 /// quantile is found first and the others only where it lies within the first
 /// panel: a callable's quantile is a root search (about 30 calls of its cdf),
 /// and where that search fails the force's grading is kept.
@@ -829,24 +840,35 @@ template <class StrengthAt, class Real, class FirstWidth>
 Real strength_cuts(const StrengthAt& h, const Real& mean_force, const Real& x_lo, const Real& x_hi,
                    FirstWidth&& force_first_width, std::array<Real, 6>& cuts, std::size_t& count) {
     const Real inf = std::numeric_limits<Real>::infinity();
-    if (x_hi < inf) return inf;
-    auto quantile = [&](const Real& p) -> Real {
-        try {
-            return h.quantile(p);
-        } catch (const computation_error&) {
-            return std::numeric_limits<Real>::quiet_NaN();
-        }
-    };
-    const Real q = Real(1e-3);
-    const Real high = quantile(Real(1 - q)) / mean_force;
-    const Real first_end = cuts[1] > x_lo ? cuts[1] : x_hi;
-    if (!(high > x_lo && high < inf && high - x_lo < force_first_width(x_lo, first_end))) return inf;
-    const Real low = quantile(q) / mean_force, middle = quantile(Real(0.5)) / mean_force;
-    if (!(high > low && low >= x_lo && middle >= low && middle <= high)) return inf;
-    for (const Real& c : {low, middle, high})
-        if (c > x_lo && c < x_hi) cuts[count++] = c;
-    std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(count));
-    return (high - low) / 2;
+    if constexpr (bounded_above_by_construction<std::decay_t<decltype(h.model)>>::value) {
+        (void)h;
+        (void)mean_force;
+        (void)x_lo;
+        (void)x_hi;
+        (void)force_first_width;
+        (void)cuts;
+        (void)count;
+        return inf;
+    } else {
+        if (x_hi < inf) return inf;
+        auto quantile = [&](const Real& p) -> Real {
+            try {
+                return h.quantile(p);
+            } catch (const computation_error&) {
+                return std::numeric_limits<Real>::quiet_NaN();
+            }
+        };
+        const Real q = Real(1e-3);
+        const Real high = quantile(Real(1 - q)) / mean_force;
+        const Real first_end = cuts[1] > x_lo ? cuts[1] : x_hi;
+        if (!(high > x_lo && high < inf && high - x_lo < force_first_width(x_lo, first_end))) return inf;
+        const Real low = quantile(q) / mean_force, middle = quantile(Real(0.5)) / mean_force;
+        if (!(high > low && low >= x_lo && middle >= low && middle <= high)) return inf;
+        for (const Real& c : {low, middle, high})
+            if (c > x_lo && c < x_hi) cuts[count++] = c;
+        std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(count));
+        return (high - low) / 2;
+    }
 }
 
 /// ∫ h(Φ) S(Φ/F̄ | I) dΦ, integrated by parts into ∫ g(x | I) H(x F̄) dx over
