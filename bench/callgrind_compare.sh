@@ -3,7 +3,11 @@
 # two revisions: machine-independent before/after numbers where timings are noisy.
 #   bench/callgrind_compare.sh [BEFORE_REV] [AFTER_REV]   (defaults: 20e6211 HEAD)
 # Prints, per scene, instructions per P(F̄) evaluation with each revision's headers
-# (the driver's Ir minus that of its "none" run, over the evaluations made).
+# in the steady state: the driver's Ir at 3P passes minus that at P passes, over
+# the 60P evaluations between. (Subtracting the "none" run instead counts the
+# one-time set-up, the Kronrod rules formed at first use and the dynamic
+# linker's work, which differ from build to build: at 30 points they had added
+# 330 instructions per point to Eq. 7 and 860-1660 to Eq. 15.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 before=${1:-20e6211}
@@ -24,9 +28,9 @@ for case in "eq7 1e-12 1" "eq8 1e-12 20" "eq15 1e-4 1" "eq15 1e-12 1" "eq13 1e-1
   set -- $case
   per=()
   for rev in "$before" "$after"; do
-    start=$(ir "$work/$rev/driver" none "$2" "$3")
-    total=$(ir "$work/$rev/driver" "$1" "$2" "$3")
-    per+=("$(( (total - start) / (30 * $3) ))")
+    once=$(ir "$work/$rev/driver" "$1" "$2" "$3")
+    thrice=$(ir "$work/$rev/driver" "$1" "$2" "$(( 3 * $3 ))")
+    per+=("$(( (thrice - once) / (60 * $3) ))")
   done
   printf "%-6s %-8s %18s %18s %8.2f\n" "$1" "$2" "${per[0]}" "${per[1]}" "$(echo "${per[0]} / ${per[1]}" | bc -l)"
 done

@@ -1,7 +1,8 @@
 // Driver of bench/callgrind_compare.sh: P(F̄) of one scene over 30 F̄ from 10 to
 // 300 N, `passes` times, at the given tolerance, for counting instructions.
 //   callgrind_driver none|eq7|eq8|eq15|eq13|call TOLERANCE PASSES
-// "none" builds the scenes and evaluates nothing: the start-up cost to subtract.
+// "none" builds the scenes and evaluates nothing. callgrind_compare.sh counts the
+// steady state, the difference of two pass counts.
 // The paper's models are typed out here rather than taken from paper.hpp:
 // callgrind_compare.sh compiles this file against the headers of older commits.
 
@@ -23,8 +24,11 @@
 
 namespace {
 
+// Not inlined into main, which holds every scene: otherwise g++'s inlining of
+// one scene's path depends on the size of the others' (a change to Eq. 13's
+// loops moved Eq. 7 by 3 %).
 template <class Scene>
-double run(const Scene& scene, double tolerance, int passes) {
+[[gnu::noinline]] double run(const Scene& scene, double tolerance, int passes) {
     crushprob::evaluation_options<double> options;
     options.relative_tolerance = tolerance;
     double sum = 0;

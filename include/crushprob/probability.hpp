@@ -1090,15 +1090,15 @@ struct index_cuts {
             for (std::size_t j = k; j > 0 && at[j] < at[j - 1]; --j) std::swap(at[j], at[j - 1]);
         count = static_cast<std::size_t>(std::unique(at.begin(), at.begin() + count) - at.begin());
     }
+    /// The ends of the pieces, k = 0 … count + 1: 0, the cuts, 1.
+    Real piece_end(std::size_t k) const { return k == 0 ? Real(0) : k <= count ? at[k - 1] : Real(1); }
     /// Calls `piece(a, b)` for each non-empty piece [a, b] of [0, 1] between the
     /// (sorted) cuts, in order, until it returns false; whether all were visited.
     template <class F>
     bool for_each_piece(F&& piece) const {
-        Real a = 0;
         for (std::size_t k = 0; k <= count; ++k) {
-            const Real b = k < count ? at[k] : Real(1);
+            const Real a = piece_end(k), b = piece_end(k + 1);
             if (b > a && !piece(a, b)) return false;
-            a = b;
         }
         return true;
     }
@@ -1648,16 +1648,14 @@ bool shared_tail_probability(const scene<Force, Strength, Size>& sc, const size_
     // The panels are calibrated at the size integral's outermost nodes and the
     // centre of its middle piece, where its first pass evaluates the integrand
     // anyway: those nodes take the calibration's sums, while no later calibration
-    // has split a panel. The pieces' ends are 0, the sorted distinct cuts in
-    // (0, 1), and 1.
-    auto piece_end = [&](std::size_t k) { return k == 0 ? Real(0) : k <= cuts.count ? cuts.at[k - 1] : Real(1); };
+    // has split a panel.
     const auto& outer_nodes = kronrod_rule<Real, NOuter>::get().node;  // ascending
     const Real lowest = outer_nodes.front(), highest = outer_nodes.back();
     const std::size_t middle = (cuts.count + 1) / 2;
     const std::array<Real, 3> calibration_index{
-        panel_abscissa(piece_end(0), piece_end(1), lowest),
-        panel_abscissa(piece_end(middle), piece_end(middle + 1), Real(0)),
-        panel_abscissa(piece_end(cuts.count), piece_end(cuts.count + 1), highest)};
+        panel_abscissa(cuts.piece_end(0), cuts.piece_end(1), lowest),
+        panel_abscissa(cuts.piece_end(middle), cuts.piece_end(middle + 1), Real(0)),
+        panel_abscissa(cuts.piece_end(cuts.count), cuts.piece_end(cuts.count + 1), highest)};
     std::array<shared_tail_sums<Real>, 3> calibrated{};
     for (std::size_t c = 0; c < 3; ++c)
         evaluations += calibrate_shared_tail(tail, tail_start(calibration_index[c]), cdf_at(calibration_index[c]),

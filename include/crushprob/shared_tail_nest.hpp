@@ -114,25 +114,29 @@ inline double weibull_cdf_series(double h) {
     return h * (q0 + q1 * h8);
 }
 
+/// From this hazard on, 1 − e^{−h} rounds to 1 in double: e^{−38} = 3.1e-17 is
+/// under half the spacing of doubles below 1 (2^{−54} = 5.6e-17).
+constexpr double saturated_hazard = 38;
+
 /// 1 − e^{−h} for h ≥ 0, the Weibull cdf of cumulative hazard h. For double,
 /// where the glibc expm1 costs about 70 instructions: above h = 1/2 as
 /// 1 − e^{−h} (e^{−h} ≤ 0.61 there, so the difference loses under one bit), 1
-/// beyond h = 40 (e^{−h} below ε/1e1), and below 1/2 by its series.
+/// from saturated_hazard on, and below 1/2 by its series.
 template <class Real>
 Real weibull_cdf_of_hazard(const Real& h) {
     return -boost::math::expm1(Real(-h));
 }
 inline double weibull_cdf_of_hazard(double h) {
-    if (h > 40) return 1;
+    if (h >= saturated_hazard) return 1;
     if (h > 0.5) return 1 - inner_exp(-h);
     return weibull_cdf_series(h);
 }
 
 /// The cdfs, in place, of hazards that do not decrease (a panel's nodes in
-/// ascending order) and are at most 700 (1 − e^{−h} rounds to 1 from h = 38 on,
-/// so a cap there changes no value): for double the same two forms as
-/// weibull_cdf_of_hazard, each in a loop of its own without branches, which
-/// vectorises (the hazards cross h = 1/2 once).
+/// ascending order) and are at most 700 (a cap past saturated_hazard changes no
+/// value): for double the same two forms as weibull_cdf_of_hazard, each in a
+/// loop of its own without branches, which vectorises (the hazards cross h = 1/2
+/// once), and 1 from saturated_hazard on, without the exponential.
 template <class Real, std::size_t N>
 void weibull_cdfs_of_rising_hazards(std::array<Real, N>& values) {
     for (auto& v : values) v = weibull_cdf_of_hazard(v);
@@ -141,10 +145,13 @@ template <std::size_t N>
 void weibull_cdfs_of_rising_hazards(std::array<double, N>& values) {
     std::size_t series_end = 0;
     while (series_end < N && values[series_end] <= 0.5) ++series_end;
+    std::size_t exp_end = series_end;
+    while (exp_end < N && values[exp_end] < saturated_hazard) ++exp_end;
     for (std::size_t j = 0; j < series_end; ++j) values[j] = weibull_cdf_series(values[j]);
-    for (std::size_t j = series_end; j < N; ++j) values[j] = -values[j];
-    inner_exps_within_range(values.data() + series_end, N - series_end);
-    for (std::size_t j = series_end; j < N; ++j) values[j] = 1 - values[j];
+    for (std::size_t j = series_end; j < exp_end; ++j) values[j] = -values[j];
+    inner_exps_within_range(values.data() + series_end, exp_end - series_end);
+    for (std::size_t j = series_end; j < exp_end; ++j) values[j] = 1 - values[j];
+    for (std::size_t j = exp_end; j < N; ++j) values[j] = 1;
 }
 
 /// e^v, in place, at the N values: for double, where all lie within ±700, in
@@ -267,11 +274,21 @@ private:
     }
 };
 
+/// The Kronrod sums and |K − G| of every shared panel for the cdf at one radius:
+/// a calibration leaves them, and the size integral's node at that radius takes
+/// them instead of evaluating the panels again, while no later calibration has
+/// split a panel (`panels` still the tail's count).
+template <class Real, std::size_t Capacity = 12>
+struct shared_tail_sums {
+    std::array<Real, Capacity> value{}, error{};
+    std::size_t panels = 0;
+};
+
 /// The Kronrod sum and |K − G| of panel p of the shared nodes for the cdf at one
-/// radius, whose exponential regime starts at x_tail.
+/// radius, whose exponential regime starts at x_tail, into `sums`.
 template <class Real, unsigned N, std::size_t Capacity, class Cdf>
-std::pair<Real, Real> shared_tail_panel(const shared_tail_nodes<Real, N, Capacity>& tail, std::size_t p,
-                                        const Real& x_tail, const Cdf& cdf) {
+void evaluate_shared_tail_panel(const shared_tail_nodes<Real, N, Capacity>& tail, std::size_t p, const Real& x_tail,
+                                const Cdf& cdf, shared_tail_sums<Real, Capacity>& sums) {
     using std::abs;
     std::array<Real, N> values;
     cdf.hazards_at(x_tail, &tail.t[p * N], values);
@@ -281,18 +298,9 @@ std::pair<Real, Real> shared_tail_panel(const shared_tail_nodes<Real, N, Capacit
         k_sum += tail.kronrod[p * N + i] * values[i];
         g_sum += tail.gauss[p * N + i] * values[i];
     }
-    return {k_sum, Real(abs(k_sum - g_sum))};
+    sums.value[p] = k_sum;
+    sums.error[p] = abs(k_sum - g_sum);
 }
-
-/// The Kronrod sums and |K − G| of every shared panel for the cdf at one radius,
-/// as a calibration leaves them: the size integral's node at that radius takes
-/// them instead of evaluating the panels again, while no later calibration has
-/// split a panel (`panels` still the tail's count).
-template <class Real, std::size_t Capacity = 12>
-struct shared_tail_sums {
-    std::array<Real, Capacity> value{}, error{};
-    std::size_t panels = 0;
-};
 
 /// Bisects the shared panels of largest |K − G| until their sum is within
 /// `tolerance` of their value for the cdf at one radius (or the set is full),
@@ -301,11 +309,7 @@ struct shared_tail_sums {
 template <class Real, unsigned N, std::size_t Capacity, class Cdf>
 std::size_t calibrate_shared_tail(shared_tail_nodes<Real, N, Capacity>& tail, const Real& x_tail, const Cdf& cdf,
                                   const Real& tolerance, shared_tail_sums<Real, Capacity>& sums) {
-    auto evaluate = [&](std::size_t p) {
-        const auto r = shared_tail_panel(tail, p, x_tail, cdf);
-        sums.value[p] = r.first;
-        sums.error[p] = r.second;
-    };
+    auto evaluate = [&](std::size_t p) { evaluate_shared_tail_panel(tail, p, x_tail, cdf, sums); };
     for (std::size_t p = 0; p < tail.panels; ++p) evaluate(p);
     std::size_t evaluations = tail.panels * N;
     for (;;) {
@@ -389,7 +393,16 @@ struct gaussian_regime_integrand {
     void values_at(const std::array<Real, N>& x, std::array<Real, N>& values) const {
         std::array<Real, N> gauss;
         for (std::size_t i = 0; i < N; ++i) gauss[i] = exponent(x[i]);
-        inner_exps(gauss);
+        // The exponent is concave in x and at most log_gauss, so its ends bound it
+        // below: no check at every node.
+        if constexpr (std::is_same_v<Real, double>) {
+            if (log_gauss <= 700 && gauss[0] >= -700 && gauss[N - 1] >= -700)
+                inner_exps_within_range(gauss.data(), N);
+            else
+                inner_exps(gauss);
+        } else {
+            inner_exps(gauss);
+        }
         cdf.hazards_at(Real(0), x.data(), values);
         weibull_cdfs_of_rising_hazards(values);
         for (std::size_t i = 0; i < N; ++i) values[i] *= gauss[i];
@@ -427,20 +440,19 @@ shared_tail_integral<Real> shared_tail_strength_integral(const two_regime_terms<
     // The sum over panels compensated, each panel's sum over its nodes not:
     // compensating those too changed no result of the benchmark's 30 points and
     // cost 7 % more instructions per Eq. 13 point.
+    shared_tail_sums<Real, Capacity> fresh;
+    const shared_tail_sums<Real, Capacity>* sums = calibrated;
+    if (!(calibrated && calibrated->panels == tail.panels)) {
+        for (std::size_t p = 0; p < tail.panels; ++p) evaluate_shared_tail_panel(tail, p, x_tail, cdf, fresh);
+        fresh.panels = tail.panels;
+        out.evaluations = tail.panels * N;
+        sums = &fresh;
+    }
     compensated_sum<Real> tail_sum;
     Real tail_error = 0;
-    if (calibrated && calibrated->panels == tail.panels) {
-        for (std::size_t p = 0; p < tail.panels; ++p) {
-            tail_sum.add(calibrated->value[p]);
-            tail_error += calibrated->error[p];
-        }
-    } else {
-        for (std::size_t p = 0; p < tail.panels; ++p) {
-            const auto r = shared_tail_panel(tail, p, x_tail, cdf);
-            tail_sum.add(r.first);
-            tail_error += r.second;
-        }
-        out.evaluations = tail.panels * N;
+    for (std::size_t p = 0; p < tail.panels; ++p) {
+        tail_sum.add(sums->value[p]);
+        tail_error += sums->error[p];
     }
     const auto remainder = shared_tail_remainder(tail.beta, tail.end, x_tail, cdf, shape);
     tail_sum.add(remainder.value);

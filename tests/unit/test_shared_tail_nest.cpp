@@ -151,6 +151,19 @@ TEST(SharedTailNest, NodeLoopsGiveTheScalarFormsExactly) {
     cdf.hazards_at(0.3, t.data(), from_nodes);
     for (std::size_t i = 0; i < t.size(); ++i) EXPECT_EQ(from_nodes[i], std::min(cdf.hazard(0.3 + t[i]), 700.0));
 
+    // Around saturation: the loop's 1 from saturated_hazard on is the rounded
+    // 1 − e^{−h} of the scalar form, and the scalar form's 1 the rounded 1 − e^{−h}.
+    std::array<double, 31> near_saturation{};
+    for (std::size_t i = 0; i < near_saturation.size(); ++i) near_saturation[i] = 30.0 + 0.5 * double(i);  // 30 … 45
+    auto saturated = near_saturation;
+    weibull_cdfs_of_rising_hazards(saturated);
+    for (std::size_t i = 0; i < near_saturation.size(); ++i) {
+        const double h = near_saturation[i];
+        EXPECT_EQ(saturated[i], weibull_cdf_of_hazard(h)) << "h = " << h;
+        EXPECT_EQ(saturated[i], 1 - inner_exp(-h)) << "h = " << h;
+    }
+    for (double h : {saturated_hazard, 100.0, 700.0}) EXPECT_EQ(1 - std::exp(-h), 1.0) << "h = " << h;
+
     for (double shift : {0.0, -650.0, 650.0}) {
         std::array<double, 15> exponents{};
         for (std::size_t i = 0; i < exponents.size(); ++i) exponents[i] = shift - 70 + 10.0 * double(i);
@@ -159,6 +172,27 @@ TEST(SharedTailNest, NodeLoopsGiveTheScalarFormsExactly) {
         for (std::size_t i = 0; i < exponents.size(); ++i)
             EXPECT_EQ(exps[i], inner_exp(exponents[i])) << "x = " << exponents[i];
     }
+}
+
+// Below the break a panel's values are formed in loops (values_at), which skip
+// the exponentials' range check where the panel's ends bound the concave
+// exponent: they must be the scalar forms' values, on panels inside the range,
+// across −700 (the C library's exponential then) and above +700.
+TEST(SharedTailNest, GaussianRegimeLoopsGiveTheScalarFormsExactly) {
+    using namespace crushprob::detail;
+    const weibull_cdf_in_force<double> cdf(250.0, 40.0, 3.0);
+    for (double log_gauss : {-0.2, 690.0, 705.0})
+        for (double width : {0.5, 10.0, 60.0}) {
+            const gaussian_regime_integrand<double, weibull_cdf_in_force<double>> f{0.75, 0.1, 0.4, 1 / 0.34,
+                                                                                  log_gauss, cdf};
+            std::array<double, 31> x{}, values{};
+            const auto& rule = kronrod_rule<double, 31>::get();
+            for (std::size_t i = 0; i < x.size(); ++i) x[i] = panel_abscissa(0.0, width, rule.node[i]);
+            f.values_at(x, values);
+            for (std::size_t i = 0; i < x.size(); ++i)
+                EXPECT_EQ(values[i], inner_exp(f.exponent(x[i])) * cdf(x[i]))
+                    << "log_gauss = " << log_gauss << ", width = " << width << ", x = " << x[i];
+        }
 }
 
 // The shared-tail path multiplies the whole exponential regime of a radius index
