@@ -48,14 +48,18 @@ namespace detail {
 /// tests/unit/test_shared_tail_nest.cpp). For |x| ≤ 708 (n + 1023 is then a
 /// normal exponent); `inner_exp` takes the C library's outside |x| ≤ 700.
 /// Other types take std::exp.
-inline void inner_exps_within_range(double* values, std::size_t count) {
+///
+/// In place: values[i] = after(e^{before(values[i])}), so that a caller's own
+/// steps on either side run in the same pass.
+template <class Before, class After>
+void transformed_exps_within_range(double* values, std::size_t count, Before before, After after) {
     constexpr double log2e = 1.4426950408889634, ln2_hi = 6.93147180369123816490e-01,
                      ln2_lo = 1.90821492927058770002e-10;
     constexpr double shifter = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
     // The loop's body is the whole function, so that it vectorises wherever the
     // compiler declines to inline a call.
     for (std::size_t i = 0; i < count; ++i) {
-        const double x = values[i];
+        const double x = before(values[i]);
         const double shifted = x * log2e + shifter;
         const double n = shifted - shifter;
         const double r = (x - n * ln2_hi) - n * ln2_lo;
@@ -71,8 +75,11 @@ inline void inner_exps_within_range(double* values, std::size_t count) {
                            r4 * ((1.0 / 24 + r * (1.0 / 120)) + r2 * (1.0 / 720 + r * (1.0 / 5040)));
         const double high = (1.0 / 40320 + r * (1.0 / 362880)) + r2 * (1.0 / 3628800 + r * (1.0 / 39916800)) +
                             r4 * (1.0 / 479001600 + r * (1.0 / 6227020800.0));
-        values[i] = (1 + (low + r8 * high)) * scale;
+        values[i] = after((1 + (low + r8 * high)) * scale);
     }
+}
+inline void inner_exps_within_range(double* values, std::size_t count) {
+    transformed_exps_within_range(values, count, [](double x) { return x; }, [](double e) { return e; });
 }
 inline double inner_exp_within_range(double x) {
     inner_exps_within_range(&x, 1);
@@ -132,6 +139,24 @@ inline double weibull_cdf_of_hazard(double h) {
     return weibull_cdf_series(h);
 }
 
+/// How many of the non-decreasing values are below `bound` (or at most it,
+/// `inclusive`), by bisection whose steps select rather than branch: the
+/// panel's hazards cross a bound at an index no branch predictor can learn.
+template <std::size_t N>
+std::size_t count_rising_below(const std::array<double, N>& values, double bound, bool inclusive) {
+    std::size_t count = 0;
+    std::size_t step = 1;
+    while (2 * step <= N) step *= 2;
+    for (; step > 0; step /= 2) {
+        const std::size_t next = count + step;
+        if (next <= N) {
+            const double v = values[next - 1];
+            count = (inclusive ? v <= bound : v < bound) ? next : count;
+        }
+    }
+    return count;
+}
+
 /// The cdfs, in place, of hazards that do not decrease (a panel's nodes in
 /// ascending order) and are at most 700 (a cap past saturated_hazard changes no
 /// value): for double the same two forms as weibull_cdf_of_hazard, each in a
@@ -143,14 +168,11 @@ void weibull_cdfs_of_rising_hazards(std::array<Real, N>& values) {
 }
 template <std::size_t N>
 void weibull_cdfs_of_rising_hazards(std::array<double, N>& values) {
-    std::size_t series_end = 0;
-    while (series_end < N && values[series_end] <= 0.5) ++series_end;
-    std::size_t exp_end = series_end;
-    while (exp_end < N && values[exp_end] < saturated_hazard) ++exp_end;
+    const std::size_t series_end = count_rising_below(values, 0.5, true);
+    const std::size_t exp_end = count_rising_below(values, saturated_hazard, false);
     for (std::size_t j = 0; j < series_end; ++j) values[j] = weibull_cdf_series(values[j]);
-    for (std::size_t j = series_end; j < exp_end; ++j) values[j] = -values[j];
-    inner_exps_within_range(values.data() + series_end, exp_end - series_end);
-    for (std::size_t j = series_end; j < exp_end; ++j) values[j] = 1 - values[j];
+    transformed_exps_within_range(
+        values.data() + series_end, exp_end - series_end, [](double h) { return -h; }, [](double e) { return 1 - e; });
     for (std::size_t j = exp_end; j < N; ++j) values[j] = 1;
 }
 

@@ -174,6 +174,36 @@ TEST(SharedTailNest, NodeLoopsGiveTheScalarFormsExactly) {
     }
 }
 
+// The loops' ends come from a bisection over the rising hazards: it must count
+// as a scan does, for every crossing (none, all, each index between), with values
+// equal to the bound counted only where inclusive, at the panels' sizes.
+template <std::size_t N>
+void expect_bisection_counts_as_a_scan() {
+    using crushprob::detail::count_rising_below;
+    for (std::size_t crossing = 0; crossing <= N; ++crossing)
+        for (double at_bound : {0.0, 1.0}) {
+            std::array<double, N> values{};
+            for (std::size_t i = 0; i < N; ++i) {
+                if (i < crossing) values[i] = 0.1 * double(i + 1) / double(N);
+                else if (i == crossing) values[i] = at_bound == 1 ? 0.5 : 1.0;
+                else values[i] = 1.0 + double(i);
+            }
+            for (bool inclusive : {true, false}) {
+                std::size_t scanned = 0;
+                while (scanned < N && (inclusive ? values[scanned] <= 0.5 : values[scanned] < 0.5)) ++scanned;
+                EXPECT_EQ(count_rising_below(values, 0.5, inclusive), scanned)
+                    << "N = " << N << ", crossing = " << crossing << ", inclusive = " << inclusive;
+            }
+        }
+}
+TEST(SharedTailNest, BisectionOfRisingHazardsCountsAsAScan) {
+    expect_bisection_counts_as_a_scan<1>();
+    expect_bisection_counts_as_a_scan<13>();
+    expect_bisection_counts_as_a_scan<17>();
+    expect_bisection_counts_as_a_scan<31>();
+    expect_bisection_counts_as_a_scan<32>();
+}
+
 // Below the break a panel's values are formed in loops (values_at), which skip
 // the exponentials' range check where the panel's ends bound the concave
 // exponent: they must be the scalar forms' values, on panels inside the range,
