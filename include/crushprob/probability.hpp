@@ -841,13 +841,6 @@ Real strength_cuts(const StrengthAt& h, const Real& mean_force, const Real& x_lo
                    FirstWidth&& force_first_width, std::array<Real, 6>& cuts, std::size_t& count) {
     const Real inf = std::numeric_limits<Real>::infinity();
     if constexpr (bounded_above_by_construction<std::decay_t<decltype(h.model)>>::value) {
-        (void)h;
-        (void)mean_force;
-        (void)x_lo;
-        (void)x_hi;
-        (void)force_first_width;
-        (void)cuts;
-        (void)count;
         return inf;
     } else {
         if (x_hi < inf) return inf;
