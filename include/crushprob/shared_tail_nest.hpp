@@ -158,8 +158,7 @@ std::size_t count_rising_below(const std::array<double, N>& values, double bound
 }
 
 /// The cdfs, in place, of hazards that do not decrease (a panel's nodes in
-/// ascending order) and are at most 700 (a cap past saturated_hazard changes no
-/// value): for double the same two forms as weibull_cdf_of_hazard, each in a
+/// ascending order; +∞ allowed, NaN not): for double the same two forms as weibull_cdf_of_hazard, each in a
 /// loop of its own without branches, which vectorises (the hazards cross h = 1/2
 /// once), and 1 from saturated_hazard on, without the exponential.
 template <class Real, std::size_t N>
@@ -177,15 +176,19 @@ void weibull_cdfs_of_rising_hazards(std::array<double, N>& values) {
 }
 
 /// e^v, in place, at the N values: for double, where all lie within ±700, in
-/// one loop without branches, which vectorises.
+/// one loop without branches, which vectorises. A caller that has bounded the
+/// values within ±700 says so (`known_within_range`) and skips the check.
 template <class Real, std::size_t N>
-void inner_exps(std::array<Real, N>& values) {
+void inner_exps(std::array<Real, N>& values, bool /*known_within_range*/ = false) {
     for (auto& v : values) v = inner_exp(v);
 }
 template <std::size_t N>
-void inner_exps(std::array<double, N>& values) {
-    bool within = true;
-    for (const double v : values) within &= (v >= -700) & (v <= 700);
+void inner_exps(std::array<double, N>& values, bool known_within_range = false) {
+    bool within = known_within_range;
+    if (!within) {
+        within = true;
+        for (const double v : values) within &= (v >= -700) & (v <= 700);
+    }
     if (!within) {
         for (auto& v : values) v = inner_exp(v);
         return;
@@ -204,22 +207,18 @@ struct weibull_cdf_in_force {
     weibull_cdf_in_force(const Real& mean_force, const Real& scale, const Real& m)
         : rate(mean_force / scale), shape(m), integer_shape(small_integer(m)) {}
 
-    /// (r(x_0 + t_i))^m at the N points t, for double at most 700 (as
-    /// weibull_cdfs_of_rising_hazards wants), the shape's dispatch outside the
-    /// loops so that they vectorise.
+    /// (r(x_0 + t_i))^m at the N points t, the shape's dispatch outside the
+    /// loops so that they vectorise. Uncapped: weibull_cdfs_of_rising_hazards
+    /// writes 1 from saturated_hazard on, +∞ included, without an exponential.
     template <std::size_t N>
     void hazards_at(const Real& x0, const Real* t, std::array<Real, N>& out) const {
-        auto cap = [](const Real& h) {
-            if constexpr (std::is_same_v<Real, double>) return h < 700 ? h : 700.0;
-            else return h;
-        };
         if (integer_shape == 3) {
             for (std::size_t i = 0; i < N; ++i) {
                 const Real z = (x0 + t[i]) * rate;
-                out[i] = cap(z * z * z);
+                out[i] = z * z * z;
             }
         } else {
-            for (std::size_t i = 0; i < N; ++i) out[i] = cap(hazard(Real(x0 + t[i])));
+            for (std::size_t i = 0; i < N; ++i) out[i] = hazard(Real(x0 + t[i]));
         }
     }
 
@@ -417,14 +416,7 @@ struct gaussian_regime_integrand {
         for (std::size_t i = 0; i < N; ++i) gauss[i] = exponent(x[i]);
         // The exponent is concave in x and at most log_gauss, so its ends bound it
         // below: no check at every node.
-        if constexpr (std::is_same_v<Real, double>) {
-            if (log_gauss <= 700 && gauss[0] >= -700 && gauss[N - 1] >= -700)
-                inner_exps_within_range(gauss.data(), N);
-            else
-                inner_exps(gauss);
-        } else {
-            inner_exps(gauss);
-        }
+        inner_exps(gauss, log_gauss <= 700 && gauss[0] >= -700 && gauss[N - 1] >= -700);
         cdf.hazards_at(Real(0), x.data(), values);
         weibull_cdfs_of_rising_hazards(values);
         for (std::size_t i = 0; i < N; ++i) values[i] *= gauss[i];

@@ -132,24 +132,28 @@ TEST(SharedTailNest, WeibullCdfOfTheHazardIsWithinTwoUlpsOfFiftyDigits) {
 }
 
 // The node loops' forms, which vectorise, give the scalar forms' values
-// exactly: across the series' cut at h = 1/2, where 1 − e^{−h} rounds to 1, at
-// the cap of 700, and where an exponent leaves ±700 (the C library's exp).
+// exactly: across the series' cut at h = 1/2, where 1 − e^{−h} rounds to 1, for
+// hazards past 700 and overflowed ones, and where an exponent leaves ±700 (the
+// C library's exp).
 TEST(SharedTailNest, NodeLoopsGiveTheScalarFormsExactly) {
     using namespace crushprob::detail;
     std::array<double, 31> hazards{};
     for (std::size_t i = 0; i < hazards.size(); ++i) hazards[i] = std::exp(-30.0 + 37.0 * double(i) / 30);  // 9e-14 … 1100
-    auto capped = hazards;
-    for (auto& h : capped) h = std::min(h, 700.0);
-    auto cdfs = capped;
+    auto cdfs = hazards;
     weibull_cdfs_of_rising_hazards(cdfs);
     for (std::size_t i = 0; i < hazards.size(); ++i)
         EXPECT_EQ(cdfs[i], weibull_cdf_of_hazard(hazards[i])) << "h = " << hazards[i];
+    // Overflowed hazards, as (x r)^m gives far out: 1, as the scalar form.
+    std::array<double, 3> huge{1e300, std::numeric_limits<double>::max(), std::numeric_limits<double>::infinity()};
+    weibull_cdfs_of_rising_hazards(huge);
+    for (double v : huge) EXPECT_EQ(v, 1.0);
+    EXPECT_EQ(weibull_cdf_of_hazard(std::numeric_limits<double>::infinity()), 1.0);
 
     const weibull_cdf_in_force<double> cdf(250.0, 40.0, 3.0);
     std::array<double, 31> t{}, from_nodes{};
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.05 * double(i);
     cdf.hazards_at(0.3, t.data(), from_nodes);
-    for (std::size_t i = 0; i < t.size(); ++i) EXPECT_EQ(from_nodes[i], std::min(cdf.hazard(0.3 + t[i]), 700.0));
+    for (std::size_t i = 0; i < t.size(); ++i) EXPECT_EQ(from_nodes[i], cdf.hazard(0.3 + t[i]));
 
     // Around saturation: the loop's 1 from saturated_hazard on is the rounded
     // 1 − e^{−h} of the scalar form, and the scalar form's 1 the rounded 1 − e^{−h}.
@@ -171,6 +175,12 @@ TEST(SharedTailNest, NodeLoopsGiveTheScalarFormsExactly) {
         inner_exps(exps);
         for (std::size_t i = 0; i < exponents.size(); ++i)
             EXPECT_EQ(exps[i], inner_exp(exponents[i])) << "x = " << exponents[i];
+        if (shift != 0) continue;
+        // Bounds the caller knows skip the check and give the same values.
+        auto unchecked = exponents;
+        inner_exps(unchecked, true);
+        for (std::size_t i = 0; i < exponents.size(); ++i)
+            EXPECT_EQ(unchecked[i], inner_exp(exponents[i])) << "x = " << exponents[i];
     }
 }
 
