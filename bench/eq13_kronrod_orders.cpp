@@ -101,11 +101,20 @@ int main(int argc, char** argv) {
         run<21, 17, 13>(references, tol);
         run<21, 17, 11>(references, tol);
     }
-    std::printf("1e-11 <= tolerance < 4e-7\n");
-    for (double tol : {1e-7, 1e-9, 1e-10, 1e-11}) {
+    std::printf("1e-9 <= tolerance < 4e-7\n");
+    for (double tol : {3e-7, 1e-7, 1e-8, 1e-9}) {
+        run<31, 31, 17>(references, tol);
+        run<27, 27, 17>(references, tol);
+        run<27, 27, 15>(references, tol);
+        run<27, 25, 15>(references, tol);
+    }
+    std::printf("1e-11 <= tolerance < 1e-9\n");
+    for (double tol : {5e-10, 1e-10, 1e-11}) {
         run<31, 31, 21>(references, tol);
         run<31, 31, 19>(references, tol);
         run<31, 31, 17>(references, tol);
+        run<27, 27, 17>(references, tol);
+        run<27, 31, 17>(references, tol);
     }
     std::printf("1e-13 <= tolerance < 1e-11\n");
     for (double tol : {3e-12, 1e-12}) {

@@ -1814,6 +1814,8 @@ probability_result<Real> crush_probability_generic(const scene<Force, Strength, 
                                                                                     tolerance, result, evaluations)
                         : inner >= Real(1e-7)  ? shared_tail_probability<21, 17, 11>(sc, size, cuts, mean_force,
                                                                                     tolerance, result, evaluations)
+                        : tolerance >= Real(1e-9)  ? shared_tail_probability<27, 27, 17>(sc, size, cuts, mean_force,
+                                                                                        tolerance, result, evaluations)
                         : tolerance >= Real(1e-11) ? shared_tail_probability<31, 31, 17>(sc, size, cuts, mean_force,
                                                                                         tolerance, result, evaluations)
                                                    : shared_tail_probability<31, 31, 19>(sc, size, cuts, mean_force,

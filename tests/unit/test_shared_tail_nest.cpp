@@ -87,7 +87,7 @@ std::vector<eq13_case> cases() {
     return out;
 }
 
-const double tolerances[] = {1e-4, 1e-6, 1e-9, 1e-10, 1e-12};
+const double tolerances[] = {1e-4, 1e-6, 1e-7, 1e-9, 1e-10, 1e-12};
 
 /// The estimate bounds the true error, and the true error meets the tolerance
 /// (or the rounding floor of the estimate where that is larger).
