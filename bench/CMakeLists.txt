@@ -11,3 +11,6 @@ endif()
 # How Eq. 13's Kronrod orders were chosen (docs/performance.md): run by hand,
 # given the references file a run of crushprob_bench writes.
 crushprob_program(eq13_kronrod_orders SOURCES eq13_kronrod_orders.cpp)
+# How many nodes a priori bounded Gauss–Legendre rules would take on Eq. 13's
+# panels (docs/performance.md, "The hazards uncapped"): a feasibility estimate.
+crushprob_program(eq13_apriori_orders SOURCES eq13_apriori_orders.cpp)
