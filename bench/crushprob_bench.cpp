@@ -11,6 +11,7 @@
 // paired: passes of the library and of the baseline alternate, and the median
 // of the per-round ratios is printed. The machine's speed drifts by up to half
 // within a run; a drift slower than a round falls on both sides of its ratio.
+// The curves are paired with single points over the same F̄ in the same way.
 //
 // A second table times curves of --curve-points F̄ (10⁵) filled by
 // crush_probability_curve_interpolated at each tolerance, beside the baseline's
@@ -349,13 +350,34 @@ void add_case(const std::string& name, const std::string& reference_key, const S
 struct curve_row {
     std::string scene;
     long points = 0;
+    // One pass each of the curve refilled in place and of single points over the
+    // same F̄, for the paired ratio; its median and quartiles, and the rounds.
+    std::function<void()> reused_curve_pass, single_points_pass;
+    double paired = std::nan(""), paired_low = std::nan(""), paired_high = std::nan("");
+    int paired_rounds = 0;
 };
 std::vector<curve_row> curve_rows;
 
 template <class Scene>
 void add_curve(const std::string& name, const Scene& scene, double last_fbar, long points) {
-    curve_rows.push_back({name, points});
     Eigen::ArrayXd fbars = Eigen::ArrayXd::LinSpaced(points, 10, last_fbar);
+    curve_row c;
+    c.scene = name;
+    c.points = points;
+    const auto stored = std::make_shared<crushprob::probability_curve<double>>();
+    c.reused_curve_pass = [scene, fbars, stored] {
+        crushprob::evaluation_options<double> options;
+        options.relative_tolerance = 1e-12;
+        crushprob::crush_probability_curve(scene, fbars, *stored, options);
+        benchmark::DoNotOptimize(stored->value.sum());
+    };
+    c.single_points_pass = [scene, fbars] {
+        crushprob::evaluation_options<double> options;
+        options.relative_tolerance = 1e-12;
+        for (const double f : fbars) benchmark::DoNotOptimize(crush_probability(scene, f, options).value);
+    };
+    c.reused_curve_pass();  // the curve's storage allocated outside the timing
+    curve_rows.push_back(std::move(c));
     const std::string bench_name = name + "/curve";
     benchmark::RegisterBenchmark(bench_name.c_str(), [scene, fbars](benchmark::State& state) {
         crushprob::evaluation_options<double> options;
@@ -474,6 +496,34 @@ double cpu_seconds() {
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
+struct paired_quartiles {
+    double median = 0, lower = 0, upper = 0;
+};
+
+/// Times `numerator` and `denominator` alternately for `rounds` rounds, the order
+/// swapped every round, and returns the quartiles of the per-round ratios of
+/// their times, each multiplied by `scale` (the ratio of their work per pass).
+template <class Numerator, class Denominator>
+paired_quartiles alternate(int rounds, Numerator&& numerator, Denominator&& denominator, double scale) {
+    std::vector<double> ratios;
+    for (int round = 0; round < rounds; ++round) {
+        double numerator_seconds = 0, denominator_seconds = 0;
+        for (int side = 0; side < 2; ++side) {
+            const bool denominator_turn = (side == 0) == (round % 2 == 0);
+            const double start = cpu_seconds();
+            if (denominator_turn)
+                denominator();
+            else
+                numerator();
+            (denominator_turn ? denominator_seconds : numerator_seconds) = cpu_seconds() - start;
+        }
+        ratios.push_back(numerator_seconds / std::max(denominator_seconds, 1e-12) * scale);
+    }
+    std::sort(ratios.begin(), ratios.end());
+    const auto quantile = [&](double q) { return ratios[std::size_t(q * double(ratios.size() - 1) + 0.5)]; };
+    return {quantile(0.5), quantile(0.25), quantile(0.75)};
+}
+
 /// Alternates passes of the baseline and of its equal-error partner, about two
 /// seconds of CPU per row (at least 5 rounds, at most `max_rounds`), the order
 /// swapped every round; the library's pass is repeated to a quarter of the
@@ -494,26 +544,30 @@ void measure_paired(int max_rounds) {
         const double library_seconds = std::max(cpu_seconds() - start, 1e-9);
         const int repeats = std::max(1, int(baseline_seconds / (4 * library_seconds)));
         const int rounds = std::clamp(int(2.0 / std::max(baseline_seconds, 1e-9)), 5, std::max(5, max_rounds));
-        std::vector<double> ratios;
-        for (int round = 0; round < rounds; ++round) {
-            double library = 0, baseline = 0;
-            for (int side = 0; side < 2; ++side) {
-                const bool library_turn = (side == 0) == (round % 2 == 0);
-                start = cpu_seconds();
-                if (library_turn)
-                    for (int k = 0; k < repeats; ++k) partner->library_pass();
-                else
-                    r.baseline_pass();
-                (library_turn ? library : baseline) = cpu_seconds() - start;
-            }
-            ratios.push_back((baseline / double(r.baseline_points)) / (library / (double(repeats) * double(partner->points))));
-        }
-        std::sort(ratios.begin(), ratios.end());
-        const auto quantile = [&](double q) { return ratios[std::size_t(q * double(ratios.size() - 1) + 0.5)]; };
-        r.paired = quantile(0.5);
-        r.paired_low = quantile(0.25);
-        r.paired_high = quantile(0.75);
+        const paired_quartiles q = alternate(
+            rounds, [&] { r.baseline_pass(); }, [&] { for (int k = 0; k < repeats; ++k) partner->library_pass(); },
+            (double(repeats) * double(partner->points)) / double(r.baseline_points));
+        r.paired = q.median;
+        r.paired_low = q.lower;
+        r.paired_high = q.upper;
         r.paired_rounds = rounds;
+    }
+}
+
+/// The same for the curves: a curve refilled in place against single points over
+/// the same F̄, alternating, about a second of CPU per row (5 rounds at least).
+void measure_paired_curves(int max_rounds) {
+    if (max_rounds <= 0) return;
+    for (auto& c : curve_rows) {
+        const double start = cpu_seconds();
+        c.single_points_pass();
+        const double single_seconds = cpu_seconds() - start;
+        const int rounds = std::clamp(int(1.0 / std::max(single_seconds, 1e-9)), 5, std::max(5, max_rounds));
+        const paired_quartiles q = alternate(rounds, c.reused_curve_pass, c.single_points_pass, 1.0);
+        c.paired = q.median;
+        c.paired_low = q.lower;
+        c.paired_high = q.upper;
+        c.paired_rounds = rounds;
     }
 }
 
@@ -534,8 +588,8 @@ void print_table(const table_reporter& reporter) {
                     r.baseline_failures ? " (GSL error status)" : "", r.baseline_ns / r.ns, equal, paired);
     }
     std::printf("\n| scene | curve points | curve ns/point | reused curve ns/point | single points ns/point (tol 1e-12) |"
-                " ratio | reused ratio |\n");
-    std::printf("|---|---|---|---|---|---|---|\n");
+                " ratio | reused ratio | paired reused/single, same F̄ (quartiles; rounds) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
     for (const auto& c : curve_rows) {
         auto find = [&](const std::string& key) {
             auto it = reporter.ns_per_point.find(key);
@@ -545,8 +599,9 @@ void print_table(const table_reporter& reporter) {
         double single = std::nan("");
         for (const auto& r : rows)
             if (r.scene == c.scene && r.tolerance == 1e-12) single = r.ns;
-        std::printf("| %s | %ld | %.4g | %.4g | %.4g | %.2f | %.2f |\n", c.scene.c_str(), c.points, curve_ns, reused_ns, single,
-                    curve_ns / single, reused_ns / single);
+        std::printf("| %s | %ld | %.4g | %.4g | %.4g | %.2f | %.2f | %.2f (%.2f–%.2f; %d) |\n", c.scene.c_str(), c.points,
+                    curve_ns, reused_ns, single, curve_ns / single, reused_ns / single, c.paired, c.paired_low,
+                    c.paired_high, c.paired_rounds);
     }
 }
 
@@ -664,6 +719,7 @@ int main(int argc, char** argv) {
     benchmark::RunSpecifiedBenchmarks(&reporter);
     take_medians(reporter);
     measure_paired(s.paired_rounds);
+    measure_paired_curves(s.paired_rounds);
     print_table(reporter);
     print_interpolated_table();
     benchmark::Shutdown();

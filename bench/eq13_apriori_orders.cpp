@@ -12,7 +12,12 @@
 //   (b − a)/2 · 64 M / (15 (1 − ρ^{−2}) ρ^{2n}) ≤ tol/16 · (the strength integral)
 // over ρ ∈ {1.5, 2, 3, 4, 8, 16}. M, the largest |integrand| on the ellipse, is
 // sampled at 4000 points of it, so the orders are estimates: a method would need
-// M bounded in closed form, which costs nodes where the bound is loose.
+// M bounded in closed form, which costs nodes where the bound is loose. A
+// second pair of columns bounds M of the shared panels by separate factors, the
+// simplest closed form: |e^{−βt}| at the ellipse's left end, and
+// |1 − e^{−w}| ≤ max(1, e^{−Re w}) min(|w|, 2) for w = (r z)^m, with Re w ≥ 0
+// where m |arg z| ≤ π/2 on the whole ellipse and Re w ≥ −|w| elsewhere
+// (0: no order under 200 meets the target).
 
 #include <algorithm>
 #include <cmath>
@@ -66,6 +71,34 @@ int least_bounded_order(const F& f, double a, double b, double target) {
     return least;
 }
 
+/// ln of the separate-factor bound of |e^{−βt} (1 − e^{−(r(x0 + t))^m})| on the
+/// ellipse ρ of [a, b] (integer m: z^m is entire, so the ellipse may cross 0).
+double separate_factor_log_bound(double beta, double rate, double shape, double x0, double a, double b, double rho) {
+    const double centre = (a + b) / 2, half = (b - a) / 2;
+    const double semi_major = (rho + 1 / rho) / 2, semi_minor = (rho - 1 / rho) / 2;
+    const double least_real_t = centre - half * semi_major;
+    const double least_x = x0 + least_real_t, largest_x = x0 + centre + half * semi_major, largest_y = half * semi_minor;
+    const double largest_w = std::pow(rate * std::hypot(largest_x, largest_y), shape);
+    const bool right_of_rotation = least_x > 0 && shape * std::atan(largest_y / least_x) <= pi / 2;
+    const double log_rise = right_of_rotation ? 0 : largest_w;  // ln max(1, e^{−Re w})
+    return -beta * least_real_t + log_rise + std::log(std::min(largest_w, 2.0));
+}
+
+int least_separate_factor_order(double beta, double rate, double shape, double x0, double a, double b, double target) {
+    int least = 0;
+    for (double rho : {1.5, 2.0, 3.0, 4.0, 8.0, 16.0}) {
+        const double log_bound = separate_factor_log_bound(beta, rate, shape, x0, a, b, rho);
+        const double log_factor = std::log((b - a) / 2 * 64 / (15 * (1 - 1 / (rho * rho))));
+        for (int n = 1; n < 200; ++n) {
+            if (log_factor + log_bound - 2 * n * std::log(rho) <= std::log(target)) {
+                least = least == 0 ? n : std::min(least, n);
+                break;
+            }
+        }
+    }
+    return least;
+}
+
 }  // namespace
 
 int main() {
@@ -73,8 +106,10 @@ int main() {
     const double theta = -41.6 * pi / 180, cos_theta = std::cos(theta), sin_theta = std::sin(theta);
     const double beta = -B2 * cos_theta, first_end = 8 / beta, last_end = 10.16;
     const double log_gauss = std::log(A1 / (sigma * std::sqrt(2 * pi)));
-    std::printf("Gauss-Legendre orders from the a priori bound (Kronrod now: 31 per panel at 1e-10 and 1e-12)\n");
-    std::printf("%-7s %5s %4s %7s %10s %7s %7s %7s\n", "tol", "F", "I", "F/lam", "integral", "shared1", "shared2", "below");
+    std::printf("Gauss-Legendre orders from the a priori bound, M sampled (shared1, shared2, below) and bounded by\n"
+                "separate factors (shared1_c, shared2_c); the path takes a 31-point Kronrod rule per panel\n");
+    std::printf("%-7s %5s %4s %7s %10s %7s %7s %7s %9s %9s\n", "tol", "F", "I", "F/lam", "integral", "shared1", "shared2",
+                "below", "shared1_c", "shared2_c");
     for (double tolerance : {1e-10, 1e-12}) {
         for (double mean_force : {10.0, 100.0, 300.0}) {
             for (double index : {0.0, 0.5, 1.0}) {
@@ -91,10 +126,13 @@ int main() {
                 const double integral =
                     simpson(above, 0, first_end) + simpson(above, first_end, last_end) + simpson(below, 0, x_break);
                 const double target = tolerance / 16 * integral;
-                std::printf("%-7g %5.0f %4.1f %7.3f %10.3e %7d %7d %7d\n", tolerance, mean_force, index, rate, integral,
-                            least_bounded_order(above, 0, first_end, target),
+                const double factor = A2 * std::exp(B2 * u_break);
+                std::printf("%-7g %5.0f %4.1f %7.3f %10.3e %7d %7d %7d %9d %9d\n", tolerance, mean_force, index, rate,
+                            integral, least_bounded_order(above, 0, first_end, target),
                             least_bounded_order(above, first_end, last_end, target),
-                            least_bounded_order(below, 0, x_break, target));
+                            least_bounded_order(below, 0, x_break, target),
+                            least_separate_factor_order(beta, rate, shape, x_break, 0, first_end, target / factor),
+                            least_separate_factor_order(beta, rate, shape, x_break, first_end, last_end, target / factor));
             }
         }
     }
