@@ -371,10 +371,17 @@ void add_curve(const std::string& name, const Scene& scene, double last_fbar, lo
         crushprob::crush_probability_curve(scene, fbars, *stored, options);
         benchmark::DoNotOptimize(stored->value.sum());
     };
-    c.single_points_pass = [scene, fbars] {
+    // The single points' results kept, as a user keeps them: the curve's stores
+    // are then on both sides of the ratio (they cost it 4-6 % at 10⁵ points of
+    // the closed forms against single points whose results were dropped).
+    const auto kept = std::make_shared<std::vector<crushprob::probability_result<double>>>(std::size_t(points));
+    c.single_points_pass = [scene, fbars, kept] {
         crushprob::evaluation_options<double> options;
         options.relative_tolerance = 1e-12;
-        for (const double f : fbars) benchmark::DoNotOptimize(crush_probability(scene, f, options).value);
+        for (Eigen::Index k = 0; k < fbars.size(); ++k)
+            (*kept)[std::size_t(k)] = crush_probability(scene, fbars[k], options);
+        benchmark::DoNotOptimize(kept->data());
+        benchmark::ClobberMemory();
     };
     c.reused_curve_pass();  // the curve's storage allocated outside the timing
     curve_rows.push_back(std::move(c));
@@ -588,7 +595,7 @@ void print_table(const table_reporter& reporter) {
                     r.baseline_failures ? " (GSL error status)" : "", r.baseline_ns / r.ns, equal, paired);
     }
     std::printf("\n| scene | curve points | curve ns/point | reused curve ns/point | single points ns/point (tol 1e-12) |"
-                " ratio | reused ratio | paired reused/single, same F̄ (quartiles; rounds) |\n");
+                " ratio | reused ratio | paired reused/single, same F̄, results kept (quartiles; rounds) |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
     for (const auto& c : curve_rows) {
         auto find = [&](const std::string& key) {
