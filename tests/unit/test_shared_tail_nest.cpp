@@ -399,16 +399,19 @@ TEST(SharedTailNest, TinyMeanForcesFallBackToTheAdaptivePathAndStayHonest) {
 }
 
 TEST(SharedTailNest, FiftyDigitInstantiationRunsThePathAtDoubleTolerances) {
-    // cpp_bin_float_50 at 1e-12 takes the shared path (at or above its floor of 1e-13);
+    // cpp_bin_float_50 at 1e-8 and 1e-12 takes the shared path (at or above its
+    // floor of 1e-13), with Kronrod rules of 27 and 31 points formed in 50 digits;
     // the reference at 1e-18 does not.
     const auto c = cases().front();
     const auto scene50 = c.make<reference_real>();
     for (double f : {20.0, 200.0}) {
         const auto ref = crush_probability(scene50, reference_real(f), options(reference_real("1e-18")));
-        const auto r = crush_probability(scene50, reference_real(f), options(reference_real("1e-12")));
-        const reference_real truth = abs(r.log_value - ref.log_value);
-        EXPECT_LE(static_cast<double>(truth), static_cast<double>(r.rel_error)) << f;
-        EXPECT_LE(static_cast<double>(r.rel_error), 1e-12) << f;
+        for (const char* tolerance : {"1e-8", "1e-12"}) {
+            const auto r = crush_probability(scene50, reference_real(f), options(reference_real(tolerance)));
+            const reference_real truth = abs(r.log_value - ref.log_value);
+            EXPECT_LE(static_cast<double>(truth), static_cast<double>(r.rel_error)) << f << ", tol = " << tolerance;
+            EXPECT_LE(static_cast<double>(r.rel_error), std::stod(tolerance)) << f << ", tol = " << tolerance;
+        }
     }
 }
 
