@@ -46,7 +46,7 @@ namespace detail {
 /// Estrin's scheme, as the node loops are bound by the latency of a Horner
 /// chain; within 0.97ε of the exact value (checked to 2ε against 50 digits in
 /// tests/unit/test_shared_tail_nest.cpp). For |x| ≤ 708 (n + 1023 is then a
-/// normal exponent); `inner_exp` takes the C library's outside |x| ≤ 700.
+/// normal exponent); `inner_exp` takes the C library's outside inner_exp_range.
 /// Other types take std::exp.
 ///
 /// In place: values[i] = after(e^{before(values[i])}), so that a caller's own
@@ -81,6 +81,10 @@ void transformed_exps_within_range(double* values, std::size_t count, Before bef
 inline void inner_exps_within_range(double* values, std::size_t count) {
     transformed_exps_within_range(values, count, [](double x) { return x; }, [](double e) { return e; });
 }
+/// The range |x| ≤ inner_exp_range where the loops' exponential is taken without
+/// a check (inside its |x| ≤ 708, with a margin).
+constexpr double inner_exp_range = 700;
+
 inline double inner_exp_within_range(double x) {
     inner_exps_within_range(&x, 1);
     return x;
@@ -91,7 +95,7 @@ Real inner_exp(const Real& x) {
     return exp(x);
 }
 inline double inner_exp(double x) {
-    if (!(x >= -700 && x <= 700)) return std::exp(x);
+    if (!(x >= -inner_exp_range && x <= inner_exp_range)) return std::exp(x);
     return inner_exp_within_range(x);
 }
 
@@ -158,9 +162,10 @@ std::size_t count_rising_below(const std::array<double, N>& values, double bound
 }
 
 /// The cdfs, in place, of hazards that do not decrease (a panel's nodes in
-/// ascending order; +∞ allowed, NaN not): for double the same two forms as weibull_cdf_of_hazard, each in a
-/// loop of its own without branches, which vectorises (the hazards cross h = 1/2
-/// once), and 1 from saturated_hazard on, without the exponential.
+/// ascending order; +∞ allowed, NaN not): for double the same two forms as
+/// weibull_cdf_of_hazard, each in a loop of its own without branches, which
+/// vectorises (the hazards cross h = 1/2 once), and 1 from saturated_hazard on,
+/// without the exponential.
 template <class Real, std::size_t N>
 void weibull_cdfs_of_rising_hazards(std::array<Real, N>& values) {
     for (auto& v : values) v = weibull_cdf_of_hazard(v);
@@ -175,23 +180,23 @@ void weibull_cdfs_of_rising_hazards(std::array<double, N>& values) {
     for (std::size_t j = exp_end; j < N; ++j) values[j] = 1;
 }
 
-/// e^v, in place, at the N values: for double, where all lie within ±700, in
-/// one loop without branches, which vectorises. A caller that has bounded the
-/// values within ±700 says so (`known_within_range`) and skips the check.
+/// e^v, in place, at the N values: for double, where all lie within
+/// ±inner_exp_range, in one loop without branches, which vectorises. A caller
+/// that has bounded the values so says so (`known_within_range`) and skips the
+/// check.
 template <class Real, std::size_t N>
 void inner_exps(std::array<Real, N>& values, bool /*known_within_range*/ = false) {
     for (auto& v : values) v = inner_exp(v);
 }
 template <std::size_t N>
 void inner_exps(std::array<double, N>& values, bool known_within_range = false) {
-    bool within = known_within_range;
-    if (!within) {
-        within = true;
-        for (const double v : values) within &= (v >= -700) & (v <= 700);
-    }
-    if (!within) {
-        for (auto& v : values) v = inner_exp(v);
-        return;
+    if (!known_within_range) {
+        bool within = true;
+        for (const double v : values) within &= (v >= -inner_exp_range) & (v <= inner_exp_range);
+        if (!within) {
+            for (auto& v : values) v = inner_exp(v);
+            return;
+        }
     }
     inner_exps_within_range(values.data(), N);
 }
@@ -416,7 +421,8 @@ struct gaussian_regime_integrand {
         for (std::size_t i = 0; i < N; ++i) gauss[i] = exponent(x[i]);
         // The exponent is concave in x and at most log_gauss, so its ends bound it
         // below: no check at every node.
-        inner_exps(gauss, log_gauss <= 700 && gauss[0] >= -700 && gauss[N - 1] >= -700);
+        inner_exps(gauss, log_gauss <= inner_exp_range && gauss[0] >= -inner_exp_range &&
+                              gauss[N - 1] >= -inner_exp_range);
         cdf.hazards_at(Real(0), x.data(), values);
         weibull_cdfs_of_rising_hazards(values);
         for (std::size_t i = 0; i < N; ++i) values[i] *= gauss[i];
