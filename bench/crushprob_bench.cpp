@@ -244,6 +244,13 @@ double error_against(double value, double log_value, const reference_real& log_r
 
 // ------------------------------------------------------------ the cases
 
+/// The median and quartiles of a paired measurement's per-round ratios, and its
+/// rounds; NaN where none was made.
+struct paired_quartiles {
+    double median = std::nan(""), lower = std::nan(""), upper = std::nan("");
+    int rounds = 0;
+};
+
 struct row {
     std::string scene;
     double tolerance = 0;
@@ -254,9 +261,7 @@ struct row {
     double ns = 0, baseline_ns = 0;  // filled from the benchmark runs
     // One pass over the grid each, for the paired measurement.
     std::function<void()> library_pass, baseline_pass;
-    // Median, first and third quartiles of the paired ratios, and the rounds.
-    double paired = std::nan(""), paired_low = std::nan(""), paired_high = std::nan("");
-    int paired_rounds = 0;
+    paired_quartiles paired;
     std::string paired_partner;  // the tolerance of the crushprob row paired with this baseline
 };
 
@@ -351,23 +356,22 @@ struct curve_row {
     std::string scene;
     long points = 0;
     // One pass each of the curve refilled in place and of single points over the
-    // same F̄, for the paired ratio; its median and quartiles, and the rounds.
+    // same F̄, for the paired ratio.
     std::function<void()> reused_curve_pass, single_points_pass;
-    double paired = std::nan(""), paired_low = std::nan(""), paired_high = std::nan("");
-    int paired_rounds = 0;
+    paired_quartiles paired;
 };
 std::vector<curve_row> curve_rows;
 
 template <class Scene>
 void add_curve(const std::string& name, const Scene& scene, double last_fbar, long points) {
     Eigen::ArrayXd fbars = Eigen::ArrayXd::LinSpaced(points, 10, last_fbar);
+    crushprob::evaluation_options<double> options;
+    options.relative_tolerance = 1e-12;
     curve_row c;
     c.scene = name;
     c.points = points;
     const auto stored = std::make_shared<crushprob::probability_curve<double>>();
-    c.reused_curve_pass = [scene, fbars, stored] {
-        crushprob::evaluation_options<double> options;
-        options.relative_tolerance = 1e-12;
+    c.reused_curve_pass = [scene, fbars, options, stored] {
         crushprob::crush_probability_curve(scene, fbars, *stored, options);
         benchmark::DoNotOptimize(stored->value.sum());
     };
@@ -375,35 +379,24 @@ void add_curve(const std::string& name, const Scene& scene, double last_fbar, lo
     // are then on both sides of the ratio (they cost it 4-6 % at 10⁵ points of
     // the closed forms against single points whose results were dropped).
     const auto kept = std::make_shared<std::vector<crushprob::probability_result<double>>>(std::size_t(points));
-    c.single_points_pass = [scene, fbars, kept] {
-        crushprob::evaluation_options<double> options;
-        options.relative_tolerance = 1e-12;
+    c.single_points_pass = [scene, fbars, options, kept] {
         for (Eigen::Index k = 0; k < fbars.size(); ++k)
             (*kept)[std::size_t(k)] = crush_probability(scene, fbars[k], options);
         benchmark::DoNotOptimize(kept->data());
         benchmark::ClobberMemory();
     };
     c.reused_curve_pass();  // the curve's storage allocated outside the timing
-    curve_rows.push_back(std::move(c));
     const std::string bench_name = name + "/curve";
-    benchmark::RegisterBenchmark(bench_name.c_str(), [scene, fbars](benchmark::State& state) {
-        crushprob::evaluation_options<double> options;
-        options.relative_tolerance = 1e-12;
+    benchmark::RegisterBenchmark(bench_name.c_str(), [scene, fbars, options](benchmark::State& state) {
         for (auto _ : state) benchmark::DoNotOptimize(crushprob::crush_probability_curve(scene, fbars, options).value.sum());
         state.counters["points"] = double(fbars.size());
     })->Repetitions(3)->ReportAggregatesOnly(true)->Iterations(1);
     const std::string reuse_name = name + "/curve_reused";
-    benchmark::RegisterBenchmark(reuse_name.c_str(), [scene, fbars](benchmark::State& state) {
-        crushprob::evaluation_options<double> options;
-        options.relative_tolerance = 1e-12;
-        crushprob::probability_curve<double> curve;
-        crushprob::crush_probability_curve(scene, fbars, curve, options);  // storage allocated outside the timing
-        for (auto _ : state) {
-            crushprob::crush_probability_curve(scene, fbars, curve, options);
-            benchmark::DoNotOptimize(curve.value.sum());
-        }
-        state.counters["points"] = double(fbars.size());
+    benchmark::RegisterBenchmark(reuse_name.c_str(), [pass = c.reused_curve_pass, points](benchmark::State& state) {
+        for (auto _ : state) pass();
+        state.counters["points"] = double(points);
     })->Repetitions(3)->ReportAggregatesOnly(true)->Iterations(1);
+    curve_rows.push_back(std::move(c));
 }
 
 /// Interpolated curves (crush_probability_curve_interpolated) of `points` F̄ from
@@ -503,10 +496,6 @@ double cpu_seconds() {
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-struct paired_quartiles {
-    double median = 0, lower = 0, upper = 0;
-};
-
 /// Times `numerator` and `denominator` alternately for `rounds` rounds, the order
 /// swapped every round, and returns the quartiles of the per-round ratios of
 /// their times, each multiplied by `scale` (the ratio of their work per pass).
@@ -528,7 +517,7 @@ paired_quartiles alternate(int rounds, Numerator&& numerator, Denominator&& deno
     }
     std::sort(ratios.begin(), ratios.end());
     const auto quantile = [&](double q) { return ratios[std::size_t(q * double(ratios.size() - 1) + 0.5)]; };
-    return {quantile(0.5), quantile(0.25), quantile(0.75)};
+    return {quantile(0.5), quantile(0.25), quantile(0.75), rounds};
 }
 
 /// Alternates passes of the baseline and of its equal-error partner, about two
@@ -551,13 +540,9 @@ void measure_paired(int max_rounds) {
         const double library_seconds = std::max(cpu_seconds() - start, 1e-9);
         const int repeats = std::max(1, int(baseline_seconds / (4 * library_seconds)));
         const int rounds = std::clamp(int(2.0 / std::max(baseline_seconds, 1e-9)), 5, std::max(5, max_rounds));
-        const paired_quartiles q = alternate(
+        r.paired = alternate(
             rounds, [&] { r.baseline_pass(); }, [&] { for (int k = 0; k < repeats; ++k) partner->library_pass(); },
             (double(repeats) * double(partner->points)) / double(r.baseline_points));
-        r.paired = q.median;
-        r.paired_low = q.lower;
-        r.paired_high = q.upper;
-        r.paired_rounds = rounds;
     }
 }
 
@@ -570,11 +555,7 @@ void measure_paired_curves(int max_rounds) {
         c.single_points_pass();
         const double single_seconds = cpu_seconds() - start;
         const int rounds = std::clamp(int(1.0 / std::max(single_seconds, 1e-9)), 5, std::max(5, max_rounds));
-        const paired_quartiles q = alternate(rounds, c.reused_curve_pass, c.single_points_pass, 1.0);
-        c.paired = q.median;
-        c.paired_low = q.lower;
-        c.paired_high = q.upper;
-        c.paired_rounds = rounds;
+        c.paired = alternate(rounds, c.reused_curve_pass, c.single_points_pass, 1.0);
     }
 }
 
@@ -587,9 +568,10 @@ void print_table(const table_reporter& reporter) {
         char equal[32] = "none";
         if (partner) std::snprintf(equal, sizeof equal, "%.0f×", r.baseline_ns / partner->ns);
         char paired[96] = "none";
-        if (r.paired == r.paired)
-            std::snprintf(paired, sizeof paired, "%.0f× (%.0f–%.0f; %d)%s%s", r.paired, r.paired_low, r.paired_high,
-                          r.paired_rounds, partner == &r ? "" : " at tol ", partner == &r ? "" : r.paired_partner.c_str());
+        if (r.paired.median == r.paired.median)
+            std::snprintf(paired, sizeof paired, "%.0f× (%.0f–%.0f; %d)%s%s", r.paired.median, r.paired.lower,
+                          r.paired.upper, r.paired.rounds, partner == &r ? "" : " at tol ",
+                          partner == &r ? "" : r.paired_partner.c_str());
         std::printf("| %s | %.0e | %.4g | %.1e | %.1f | %.4g | %.1e%s | %.0f× | %s | %s |\n", r.scene.c_str(), r.tolerance, r.ns,
                     r.error, r.evaluations, r.baseline_ns, r.baseline_error,
                     r.baseline_failures ? " (GSL error status)" : "", r.baseline_ns / r.ns, equal, paired);
@@ -607,8 +589,8 @@ void print_table(const table_reporter& reporter) {
         for (const auto& r : rows)
             if (r.scene == c.scene && r.tolerance == 1e-12) single = r.ns;
         std::printf("| %s | %ld | %.4g | %.4g | %.4g | %.2f | %.2f | %.2f (%.2f–%.2f; %d) |\n", c.scene.c_str(), c.points,
-                    curve_ns, reused_ns, single, curve_ns / single, reused_ns / single, c.paired, c.paired_low,
-                    c.paired_high, c.paired_rounds);
+                    curve_ns, reused_ns, single, curve_ns / single, reused_ns / single, c.paired.median,
+                    c.paired.lower, c.paired.upper, c.paired.rounds);
     }
 }
 
